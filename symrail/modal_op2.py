@@ -8,24 +8,73 @@ named after its id (``"101"``).  The eigenvalue table (LAMA,
 eigenvectors gives the generalised masses (1 for Nastran's default mass
 normalisation); without such a table ``modal_mass=`` must be given.  The
 frequency is ``f = sqrt(lambda) / (2 pi)`` [Hz] from the eigenvalue lambda
-[(rad/s)^2]; a slightly negative eigenvalue of a rigid-body mode
-(``lambda > -(2 pi 0.1 Hz)^2``) gives f = 0, a more negative one is an error.
+[(rad/s)^2].  Nastran's rigid-body modes come out with eigenvalues of
+round-off size and either sign (e.g. -1.7e-8 and 4.7e-9); every
+``|lambda| < (2 pi 0.1 Hz)^2`` is taken as a rigid-body mode, f = 0 exactly,
+and a more negative eigenvalue is an error.
 OP2 files have no modal damping: ``damping=`` applies to every mode.
 Modes are named ``mode_<Nastran mode number>``.
+
+Before pyNastran sees the file, :func:`check_records` walks its Fortran record
+markers, so a truncated or damaged file is reported with the record and byte
+where it goes wrong.  Tested on files written by NX Nastran
+(``tests/data/nastran``) and on copies of them with the tests' own modes.
 """
 
 from __future__ import annotations
 
 import math
+import os
+import struct
 
 import numpy as np
 
 from symrail.modal import ModalFileError, _build, _mode_values
 from symrail.modal_uff import component
 
-__all__ = ["read_op2"]
+__all__ = ["read_op2", "check_records", "table_from_op2"]
 
 _RIGID_LAMBDA = (2 * math.pi * 0.1) ** 2   # [(rad/s)^2] tolerance for a rigid-body mode
+
+
+def check_records(path):
+    """Check that ``path`` is a sequence of Fortran records, as every OP2 file is.
+
+    Each record is a 4-byte length, the payload and the same length again, in one byte
+    order for the whole file.  pyNastran's own messages for a damaged file do not say
+    where it is damaged; this check names the record and the byte.
+
+    Raises
+    ------
+    ModalFileError
+        Naming the first record whose length markers are wrong.
+    """
+    size = os.path.getsize(path)
+    with open(path, "rb") as fh:
+        head = fh.read(4)
+        order = next((o for o in "<>" if len(head) == 4
+                      and 0 < struct.unpack(o + "i", head)[0] <= size - 8), None)
+        if order is None:
+            raise ModalFileError(path, "record 1 (byte 0)", "not a binary OP2 file (its first "
+                                 "4 bytes are not a Fortran record length)")
+        offset, number = 0, 1
+        while offset < size:
+            fh.seek(offset)
+            marker = fh.read(4)
+            where = f"record {number} (byte {offset})"
+            if len(marker) < 4:
+                raise ModalFileError(path, where, f"file ends inside a length marker "
+                                     f"({size} bytes)")
+            (n,) = struct.unpack(order + "i", marker)
+            if n < 0 or offset + 8 + n > size:
+                raise ModalFileError(path, where, f"length {n} runs past the end of the file "
+                                     f"({size} bytes): the file is truncated or damaged")
+            fh.seek(offset + 4 + n)
+            (end,) = struct.unpack(order + "i", fh.read(4))
+            if end != n:
+                raise ModalFileError(path, where, f"length markers differ ({n} before the "
+                                     f"payload, {end} after): the file is damaged")
+            offset, number = offset + 8 + n, number + 1
 
 
 def _load(path):
@@ -34,10 +83,11 @@ def _load(path):
     except ImportError as exc:
         raise ImportError("reading Nastran OP2 files needs the optional dependency pyNastran: "
                           f"pip install symrail[nastran]  (import failed: {exc})") from exc
+    if not os.path.isfile(path):
+        raise FileNotFoundError(f"no such OP2 file: {path}")
+    check_records(path)
     try:
         return _pynastran_read_op2(str(path), build_dataframe=False, debug=None, log=None)
-    except OSError:
-        raise
     except Exception as exc:  # pyNastran raises many types for a malformed file
         raise ModalFileError(path, "file", f"pyNastran cannot read it: {exc}") from None
 
@@ -125,7 +175,7 @@ def table_from_op2(op2, path, *, damping, modal_mass, direction, subcase=None):
         if lam < -_RIGID_LAMBDA:
             raise ModalFileError(path, f"{where} mode {n}", f"eigenvalue {lam} (rad/s)^2 is "
                                  "negative beyond a rigid-body mode's round-off")
-        freq.append(math.sqrt(max(lam, 0.0)) / (2 * math.pi))
+        freq.append(0.0 if abs(lam) < _RIGID_LAMBDA else math.sqrt(lam) / (2 * math.pi))
         _mode_values(path, f"{where} mode {n}", freq[-1], damping, m)
     return _build(path, [f"mode_{n}" for n in modes], freq, [damping] * len(modes),
                   list(masses), [str(n) for n in nodes], shapes)
