@@ -32,14 +32,69 @@ def test_show_state_space_of_a_large_model_is_refused_before_any_work():
     assert r.stderr.count("\n") == 1 and "at most 8 dofs" in r.stderr
 
 
-def test_check_names_the_generator_of_a_stale_module(tmp_path):
+def _checkout(tmp_path):
     import shutil
     shutil.copytree(REPO / "models", tmp_path / "models")
     shutil.copytree(REPO / "generated", tmp_path / "generated")
-    path = tmp_path / "generated" / "damper.py"
-    text = path.read_text().replace("(sympy ", "(sympy 0.0.0-old ", 1).replace("MODEL = 'damper'", "MODEL = 'edited'", 1)
-    path.write_text(text)
-    r = subprocess.run([PYTHON, "-m", "symrail", "generate", "--check"], cwd=tmp_path,
-                       env=subprocess_env(), capture_output=True, text=True, timeout=300)
+    return tmp_path / "generated" / "damper.py"
+
+
+def _check(cwd):
+    return subprocess.run([PYTHON, "-m", "symrail", "generate", "--check"], cwd=cwd,
+                          env=subprocess_env(), capture_output=True, text=True, timeout=300)
+
+
+def _as_if_written_by(text, sympy_version, old, new):
+    """``text`` with ``old`` replaced by ``new`` in its body, its body hash made valid again
+    and its generator line naming ``sympy_version``: a module another sympy printed."""
+    import hashlib
+    head, mark, body = text.partition("# ---- body ----\n")
+    assert old in body
+    body = body.replace(old, new)
+    head = head.replace("(sympy ", f"(sympy {sympy_version} was ", 1)
+    lines = [f"# body-sha256: {hashlib.sha256(body.encode()).hexdigest()}"
+             if line.startswith("# body-sha256: ") else line for line in head.split("\n")]
+    return "\n".join(lines) + mark + body
+
+
+def test_check_flags_a_module_edited_by_hand(tmp_path):
+    path = _checkout(tmp_path)
+    path.write_text(path.read_text().replace("MODEL = 'damper'", "MODEL = 'edited'", 1))
+    r = _check(tmp_path)
     assert r.returncode == 1
-    assert "damper.py differs" in r.stderr and "sympy 0.0.0-old" in r.stderr
+    assert "damper.py was edited after generation" in r.stderr and "1 stale" in r.stderr
+
+
+def test_check_accepts_another_sympy_printing_that_is_numerically_the_same(tmp_path):
+    # another CSE naming: the temporaries _x0, _x1 renamed consistently
+    path = _checkout(tmp_path)
+    text = path.read_text()
+    path.write_text(_as_if_written_by(text, "9.9", "_x0", "_t0").replace("_x1", "_t1"))
+    r = _check(tmp_path)
+    assert r.returncode == 1 and "body hash differs" in r.stderr   # the second rename broke it
+    path.write_text(_as_if_written_by(text, "9.9", "_x0 = -c", "_x0 = -1.0*c"))
+    r = _check(tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "damper.py: up to date: written by symrail" in r.stdout and "9.9" in r.stdout
+    assert "agree at the defaults and 4 random parameter sets" in r.stdout
+
+
+def test_check_rejects_another_sympy_printing_that_is_numerically_different(tmp_path):
+    path = _checkout(tmp_path)
+    path.write_text(_as_if_written_by(path.read_text(), "9.9", "_x0 = -c", "_x0 = -1.001*c"))
+    r = _check(tmp_path)
+    assert r.returncode == 1
+    assert "damper.py written by symrail" in r.stderr and "9.9" in r.stderr
+    assert "differs from this symrail" in r.stderr
+
+
+def test_check_flags_a_changed_model_whatever_the_sympy(tmp_path):
+    path = _checkout(tmp_path)
+    model = tmp_path / "models" / "damper.py"
+    model.write_text(model.read_text() + "\n# a comment changes the sources hash\n")
+    r = _check(tmp_path)
+    assert r.returncode == 1 and "damper.py differs from what its model generates" in r.stderr
+    assert "the model's sources changed" in r.stderr
+    path.write_text(_as_if_written_by(path.read_text(), "9.9", "_x0 = -c", "_x0 = -1.0*c"))
+    r = _check(tmp_path)
+    assert r.returncode == 1 and "sources changed" in r.stderr
