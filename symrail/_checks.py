@@ -20,8 +20,9 @@ def positive(func: str, name: str, value, unit: str = "") -> float:
     unit : str
         The argument's unit, shown in brackets (e.g. ``"m/s"``).
     """
+    import numpy as np
     where = f" [{unit}]" if unit else ""
-    if isinstance(value, (bool, str)) or value is None:
+    if isinstance(value, (bool, str)) or value is None or np.ndim(value) != 0:
         raise TypeError(f"{func}: {name} must be a real number{where}, got {value!r}")
     try:
         v = float(value)

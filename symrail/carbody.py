@@ -24,24 +24,15 @@ the modal mass of every bending mode equals the total mass ``M``.
 from __future__ import annotations
 
 import math
-from numbers import Real
 
 import numpy as np
 from scipy.optimize import brentq
 
+from symrail._checks import positive
 from symrail.modaltable import ModalTable
 
 __all__ = ["beam_roots", "bending_frequencies", "ei_for_frequency", "mode_shape",
            "beam_modal_table"]
-
-
-def _positive(name, value):
-    if isinstance(value, bool) or not isinstance(value, Real):
-        raise TypeError(f"{name} must be a real number, got {value!r} ({type(value).__name__})")
-    value = float(value)
-    if not math.isfinite(value) or value <= 0:
-        raise ValueError(f"{name} must be finite and > 0, got {value!r}")
-    return value
 
 
 def _count(name, value, minimum=1):
@@ -131,7 +122,9 @@ def bending_frequencies(L: float, mass: float, EI: float, n: int) -> np.ndarray:
     numpy.ndarray
         [Hz] ``(beta_n L)^2 / (2 pi L^2) * sqrt(EI L / M)``, shape ``(n,)``.
     """
-    L, mass, EI = _positive("L", L), _positive("mass", mass), _positive("EI", EI)
+    fn = "bending_frequencies"
+    L, mass = positive(fn, "L", L, "m"), positive(fn, "mass", mass, "kg")
+    EI = positive(fn, "EI", EI, "N m^2")
     return beam_roots(n) ** 2 / (2 * math.pi * L ** 2) * math.sqrt(EI * L / mass)
 
 
@@ -141,7 +134,9 @@ def ei_for_frequency(L: float, mass: float, f1: float) -> float:
     Inverse of :func:`bending_frequencies` for the first mode:
     ``EI = (2 pi f1 L^2 / (beta_1 L)^2)^2 M / L``.
     """
-    L, mass, f1 = _positive("L", L), _positive("mass", mass), _positive("f1", f1)
+    fn = "ei_for_frequency"
+    L, mass = positive(fn, "L", L, "m"), positive(fn, "mass", mass, "kg")
+    f1 = positive(fn, "f1", f1, "Hz")
     return (2 * math.pi * f1 * L ** 2 / beam_roots(1)[0] ** 2) ** 2 * mass / L
 
 
@@ -165,7 +160,7 @@ def mode_shape(x, L: float, n: int) -> np.ndarray:
     numpy.ndarray
         [-] shape values, same shape as ``x``.
     """
-    L, n = _positive("L", L), _count("n", n)
+    L, n = positive("mode_shape", "L", L, "m"), _count("n", n)
     x = np.asarray(x, dtype=float)
     if x.size and (not np.all(np.isfinite(x)) or np.max(np.abs(x)) > L / 2 * (1 + 1e-12)):
         raise ValueError(f"x must be finite with |x| <= L/2 = {L / 2} m, got {x!r}")
@@ -206,12 +201,14 @@ def beam_modal_table(L: float, mass: float, EI: float | None = None, f1: float |
     ModalTable
         Modes ``bounce``, ``pitch``, ``bending_1`` ... ``bending_<n_bending>``.
     """
-    L, mass = _positive("L", L), _positive("mass", mass)
+    fn = "beam_modal_table"
+    L, mass = positive(fn, "L", L, "m"), positive(fn, "mass", mass, "kg")
     if (EI is None) == (f1 is None):
         raise ValueError(f"give exactly one of EI and f1, got EI={EI!r}, f1={f1!r}")
-    EI = ei_for_frequency(L, mass, f1) if EI is None else _positive("EI", EI)
+    EI = ei_for_frequency(L, mass, f1) if EI is None else positive(fn, "EI", EI, "N m^2")
     n_bending = _count("n_bending", n_bending, minimum=0)
-    J = mass * L ** 2 / 12 if pitch_inertia is None else _positive("pitch_inertia", pitch_inertia)
+    J = (mass * L ** 2 / 12 if pitch_inertia is None
+         else positive(fn, "pitch_inertia", pitch_inertia, "kg m^2"))
     names, x = _points(points, L)
     zeta = _damping(damping, n_bending)
     freqs = bending_frequencies(L, mass, EI, n_bending) if n_bending else np.zeros(0)

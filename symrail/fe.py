@@ -37,7 +37,8 @@ from skfem import (Basis, BilinearForm, ElementLineHermite, ElementTriMorley, Me
                    MeshTri)
 from skfem.helpers import dd, ddot, trace
 
-from symrail.carbody import _count, _damping, _points, _positive, beam_roots
+from symrail._checks import positive
+from symrail.carbody import _count, _damping, _points, beam_roots
 from symrail.modaltable import ModalTable
 
 __all__ = ["fe_beam_modes", "fe_plate_modes", "merge_tables"]
@@ -63,7 +64,7 @@ def _field(name, value, basis, n_elements, unit):
             raise ValueError(f"{name}(x) must return an array shaped like x {xq.shape}, "
                              f"got shape {vals.shape}")
     elif np.ndim(value) == 0:
-        vals = np.full(xq.shape, _positive(name, value))
+        vals = np.full(xq.shape, positive("fe_beam_modes", name, value, unit))
     else:
         arr = np.asarray(value, dtype=float)
         if arr.shape != (n_elements,):
@@ -71,7 +72,7 @@ def _field(name, value, basis, n_elements, unit):
                              f"({n_elements},), got shape {arr.shape}")
         vals = np.repeat(arr[:, None], xq.shape[1], axis=1)
     if not np.all(np.isfinite(vals)) or np.any(vals <= 0):
-        raise ValueError(f"{name} must be finite and > 0 {unit} everywhere, got min "
+        raise ValueError(f"{name} must be finite and > 0 [{unit}] everywhere, got min "
                          f"{np.min(vals)!r}")
     return vals
 
@@ -107,19 +108,20 @@ def fe_beam_modes(L: float, mass: float | None, EI, *, mass_per_length=None,
     ModalTable
         Modes ``bounce``, ``pitch``, ``bending_1`` ... ``bending_<n_modes>``.
     """
-    L = _positive("L", L)
+    L = positive("fe_beam_modes", "L", L, "m")
     n_elements, n_modes = _count("n_elements", n_elements, 2), _count("n_modes", n_modes)
     if (mass is None) == (mass_per_length is None):
         raise ValueError(f"give exactly one of mass and mass_per_length, got mass={mass!r}, "
                          f"mass_per_length={mass_per_length!r}")
-    rho_l = _positive("mass", mass) / L if mass is not None else mass_per_length
+    rho_l = (positive("fe_beam_modes", "mass", mass, "kg") / L if mass is not None
+             else mass_per_length)
     names, xp = _points(points, L)
     zeta = _damping(damping, n_modes)
 
     mesh = MeshLine(np.linspace(-L / 2, L / 2, n_elements + 1))
     basis = Basis(mesh, ElementLineHermite())
-    ei_q = _field("EI", EI, basis, n_elements, "[N m^2]")
-    rho_q = _field("mass_per_length", rho_l, basis, n_elements, "[kg/m]")
+    ei_q = _field("EI", EI, basis, n_elements, "N m^2")
+    rho_q = _field("mass_per_length", rho_l, basis, n_elements, "kg/m")
     K = _beam_stiffness.assemble(basis, ei=ei_q)
     M = _mass.assemble(basis, rho=rho_q)
     if n_modes + 2 >= basis.N:
@@ -236,8 +238,10 @@ def fe_plate_modes(length: float, width: float, thickness: float, E: float, rho:
         Modes ``floor_<n>`` (or ``floor_<n>_<k>``) in increasing frequency,
         scaled to a maximum displacement of 1, modal masses in [kg].
     """
-    length, width = _positive("length", length), _positive("width", width)
-    h, E, rho = _positive("thickness", thickness), _positive("E", E), _positive("rho", rho)
+    fn = "fe_plate_modes"
+    length, width = positive(fn, "length", length, "m"), positive(fn, "width", width, "m")
+    h, E = positive(fn, "thickness", thickness, "m"), positive(fn, "E", E, "Pa")
+    rho = positive(fn, "rho", rho, "kg/m^3")
     if isinstance(nu, bool) or not (isinstance(nu, Real) and 0 <= nu < 0.5):
         raise ValueError(f"nu must be a real number in [0, 0.5), got {nu!r}")
     if support not in ("long_edges", "all_edges"):

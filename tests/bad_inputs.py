@@ -396,12 +396,13 @@ CASES = [
     # carbody and FE
     Case("carbody.beam_modal_table", "negative length",
          lambda: carbody.beam_modal_table(-25.0, 4e4, f1=10.0), ValueError,
-         ("L", "-25.0", "> 0")),
+         ("beam_modal_table", "L=-25.0", "positive", "[m]")),
     Case("carbody.beam_modal_table", "both EI and f1",
          lambda: carbody.beam_modal_table(25.0, 4e4, EI=4.9e9, f1=10.0), ValueError,
          ("EI", "f1", "exactly one")),
     Case("fe.fe_beam_modes", "zero bending stiffness",
-         lambda: fe.fe_beam_modes(25.0, 4e4, 0.0), ValueError, ("EI", "> 0")),
+         lambda: fe.fe_beam_modes(25.0, 4e4, 0.0), ValueError,
+         ("fe_beam_modes", "EI=0.0", "positive", "[N m^2]")),
     # vehicle TOML and the models that read it
     Case("vehicle.load_vehicle", "file that is not TOML",
          lambda: _in_tmp({"v.toml": "c = = 3"}, lambda d: vehicle.load_vehicle(d / "v.toml")),
