@@ -3,7 +3,7 @@
 # model-sha256: e960db6a8957912d84d6c3737ceb553ca3c0033de2783bf40dec7139cc201599
 # sources: damper.py reference-vehicle.toml
 # sources-sha256: d1a77c108a24a872b8eef5aae99b501df288ee9d20561190f9abec8c411b47e5
-# body-sha256: 53df05ae8577f3baf35c61b70cf7923335845358dc2c936d7161b7b851e42a01
+# body-sha256: ad1176d311c92e7c247120692e5a1f308552038e360e8521637d19d60977f0f5
 # ---- body ----
 """damper: 1 hydraulic damper(s) and 0 coil spring(s) between a blocked carbody and a driven bogie
 
@@ -271,6 +271,14 @@ def output_maps(**params):
 def abcd(**params):
     """State-space matrices ``A, B, C, D`` (``z' = A z + B u``, ``y = C z + D u``).
 
+    The states are named in ``STATES`` after the dofs they are built on: a dof's
+    displacement, its velocity (``<dof>_dot``) or a damper node's displacement.  Where
+    damping joins a dof to an input, its state is shifted, ``z = w - G1 u`` (see
+    :mod:`symrail.statespace`): e.g. the internal node of a damper whose dashpot is on a
+    moving input is stored relative to that input (node - u), and a velocity state of a
+    mass with a dashpot to an input is ``q' - (c/m) u``.  Set initial conditions with
+    that in mind; outputs (``C``, ``D``) are always the physical quantities.
+
     Raises ``ValueError`` when an output needs an input derivative (no proper state
     space exists for it; ``frf`` still works).
     """
@@ -491,7 +499,11 @@ def _frf(f, p, shape, method="auto"):
 
 
 def to_ss(**params):
-    """python-control ``StateSpace`` with named states, inputs and outputs (scalar parameters)."""
+    """python-control ``StateSpace`` with named states, inputs and outputs (scalar parameters).
+
+    States are named after their dofs and may be shifted by the inputs where damping joins
+    a dof to an input; see :func:`abcd`.
+    """
     import control
     p, shape = _values(params, scalar=True)
     A, B, C, D, _, _, extra = _ss_raw(shape, *p)

@@ -3,7 +3,7 @@
 # model-sha256: 0ab37007da103772b3c96a46ddd95ef51a23520f6990ebc4e3f4c3cc965a4e01
 # sources: paper_vehicle.py reference-vehicle.toml
 # sources-sha256: 018546da90d40af8eaaa3f9e32d96ce3621333a14c33be8b83c7e2722a16b254
-# body-sha256: b3598541f84ddd8cf95385e551f9c2d5ba19813005e819d3f25aca08330c0285
+# body-sha256: 1a2ddd76a80530af2abba6b8a820de9d5c02d5c5984de79090f96d3423f75b37
 # ---- body ----
 """paper_vehicle: in-plane carbody on front and rear secondary suspensions
 
@@ -511,6 +511,14 @@ def output_maps(**params):
 def abcd(**params):
     """State-space matrices ``A, B, C, D`` (``z' = A z + B u``, ``y = C z + D u``).
 
+    The states are named in ``STATES`` after the dofs they are built on: a dof's
+    displacement, its velocity (``<dof>_dot``) or a damper node's displacement.  Where
+    damping joins a dof to an input, its state is shifted, ``z = w - G1 u`` (see
+    :mod:`symrail.statespace`): e.g. the internal node of a damper whose dashpot is on a
+    moving input is stored relative to that input (node - u), and a velocity state of a
+    mass with a dashpot to an input is ``q' - (c/m) u``.  Set initial conditions with
+    that in mind; outputs (``C``, ``D``) are always the physical quantities.
+
     Raises ``ValueError`` when an output needs an input derivative (no proper state
     space exists for it; ``frf`` still works).
     """
@@ -731,7 +739,11 @@ def _frf(f, p, shape, method="auto"):
 
 
 def to_ss(**params):
-    """python-control ``StateSpace`` with named states, inputs and outputs (scalar parameters)."""
+    """python-control ``StateSpace`` with named states, inputs and outputs (scalar parameters).
+
+    States are named after their dofs and may be shifted by the inputs where damping joins
+    a dof to an input; see :func:`abcd`.
+    """
     import control
     p, shape = _values(params, scalar=True)
     A, B, C, D, _, _, extra = _ss_raw(shape, *p)

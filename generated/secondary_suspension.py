@@ -3,7 +3,7 @@
 # model-sha256: 399f7253bdf5cb133015a5c5ca4efa716d7b92f70ce9c3fc000bf01d38e8812a
 # sources: secondary_suspension.py reference-vehicle.toml
 # sources-sha256: aca79501eb497e81bba329ad1d6e28d0a0a363e0c82ce10c8c453fb0d5c006a2
-# body-sha256: da136cbb582314e71de4113538d53e0f0ae018f5e6c56389f4ea434301eaa8c6
+# body-sha256: 4d9565bafa9442254547db2e36369d98d6af818dcdbec96eafe415be43315b3a
 # ---- body ----
 """secondary_suspension: 2 hydraulic damper(s) and 4 coil spring(s) between a blocked carbody and a driven bogie
 
@@ -352,6 +352,14 @@ def output_maps(**params):
 def abcd(**params):
     """State-space matrices ``A, B, C, D`` (``z' = A z + B u``, ``y = C z + D u``).
 
+    The states are named in ``STATES`` after the dofs they are built on: a dof's
+    displacement, its velocity (``<dof>_dot``) or a damper node's displacement.  Where
+    damping joins a dof to an input, its state is shifted, ``z = w - G1 u`` (see
+    :mod:`symrail.statespace`): e.g. the internal node of a damper whose dashpot is on a
+    moving input is stored relative to that input (node - u), and a velocity state of a
+    mass with a dashpot to an input is ``q' - (c/m) u``.  Set initial conditions with
+    that in mind; outputs (``C``, ``D``) are always the physical quantities.
+
     Raises ``ValueError`` when an output needs an input derivative (no proper state
     space exists for it; ``frf`` still works).
     """
@@ -572,7 +580,11 @@ def _frf(f, p, shape, method="auto"):
 
 
 def to_ss(**params):
-    """python-control ``StateSpace`` with named states, inputs and outputs (scalar parameters)."""
+    """python-control ``StateSpace`` with named states, inputs and outputs (scalar parameters).
+
+    States are named after their dofs and may be shifted by the inputs where damping joins
+    a dof to an input; see :func:`abcd`.
+    """
     import control
     p, shape = _values(params, scalar=True)
     A, B, C, D, _, _, extra = _ss_raw(shape, *p)

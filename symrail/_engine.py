@@ -205,6 +205,14 @@ def output_maps(**params):
 def abcd(**params):
     """State-space matrices ``A, B, C, D`` (``z' = A z + B u``, ``y = C z + D u``).
 
+    The states are named in ``STATES`` after the dofs they are built on: a dof's
+    displacement, its velocity (``<dof>_dot``) or a damper node's displacement.  Where
+    damping joins a dof to an input, its state is shifted, ``z = w - G1 u`` (see
+    :mod:`symrail.statespace`): e.g. the internal node of a damper whose dashpot is on a
+    moving input is stored relative to that input (node - u), and a velocity state of a
+    mass with a dashpot to an input is ``q' - (c/m) u``.  Set initial conditions with
+    that in mind; outputs (``C``, ``D``) are always the physical quantities.
+
     Raises ``ValueError`` when an output needs an input derivative (no proper state
     space exists for it; ``frf`` still works).
     """
@@ -425,7 +433,11 @@ def _frf(f, p, shape, method="auto"):
 
 
 def to_ss(**params):
-    """python-control ``StateSpace`` with named states, inputs and outputs (scalar parameters)."""
+    """python-control ``StateSpace`` with named states, inputs and outputs (scalar parameters).
+
+    States are named after their dofs and may be shifted by the inputs where damping joins
+    a dof to an input; see :func:`abcd`.
+    """
     import control
     p, shape = _values(params, scalar=True)
     A, B, C, D, _, _, extra = _ss_raw(shape, *p)

@@ -12,24 +12,29 @@ from pathlib import Path
 __all__ = ["main"]
 
 
-def _model_files(paths, models_dir):
+def _model_files(paths, folder):
     if paths:
         return [Path(p) for p in paths]
-    files = sorted(p for p in Path(models_dir).glob("*.py") if not p.name.startswith("_"))
+    files = sorted(p for p in folder.glob("*.py") if not p.name.startswith("_"))
     if not files:
-        raise FileNotFoundError(f"no model files (*.py) in {models_dir!r}")
+        raise FileNotFoundError(f"no model files (*.py) in {str(folder)!r}; pass model files "
+                                f"or --models-dir")
     return files
 
 
 def cmd_generate(args):
     from .codegen import generate_source, load_model, model_sources, write_module
     from .staleness import compare
+    from .loader import models_dir
     stale = []
-    for path in _model_files(args.models, args.models_dir):
+    folder = None if args.models else models_dir(args.models_dir)
+    out = Path(args.out) if args.out else (folder.parent / "generated" if folder
+                                           else Path("generated"))
+    for path in _model_files(args.models, folder):
         model, module = load_model(path)
-        source = f"{Path(args.models_dir).name}/{path.name}" if not args.models else str(path)
+        source = f"{folder.name}/{path.name}" if folder else str(path)
         text = generate_source(model, source=source, source_files=model_sources(module))
-        target = Path(args.out) / f"{path.stem}.py"
+        target = out / f"{path.stem}.py"
         if args.check:
             current = target.read_text(encoding="utf-8") if target.exists() else None
             fine, why = compare(current, text, model)
@@ -71,7 +76,7 @@ def cmd_show(args):
     print(f"{model!r}\n{model.description}\n")
     print("Dofs: " + ", ".join(system.dofs))
     print("Parameters: " + ", ".join(
-        f"{n} = {'(required)' if p.default is None else format(p.default, 'g')} {p.unit}"
+        f"{n} = {'(required)' if p.default is None else format(p.default, 'g')} [{p.unit}]"
         for n, p in system.parameters.items()))
     print("\nEquations of motion (M q'' + C q' + K q + Mu u'' + Cu u' + Ku u = 0):")
     for dof, eq in zip(system.dofs, _readable(system)):
@@ -83,7 +88,14 @@ def cmd_show(args):
         for name in "ABCD":
             print(f"  {name} = {getattr(ss, name).tolist()}")
     if len(system.inputs) == 1 and args.stiffness:
-        k = blocked_transfer_stiffness(model.components, "ground", system.inputs[0])
+        from .components import Element
+        from .conventions import GROUND
+        if not any(isinstance(c, Element) and GROUND in c.terminals for c in model.components):
+            print(f"\n(No blocked transfer stiffness: no element of {model.name} is joined to "
+                  f"{GROUND!r}, the blocked end; it is shown for suspension models whose "
+                  f"carbody end is {GROUND!r}.)")
+            return 0
+        k = blocked_transfer_stiffness(model.components, GROUND, system.inputs[0])
         print(f"\nBlocked transfer stiffness k(s) [N/m] =\n  {k}")
         print(f"  k(0) = {float(k.subs(s, 0).subs(system.values())):.6g} N/m")
     return 0
@@ -101,24 +113,33 @@ def _readable(system):
                         ((system.K, system.Ku), 0)):
             row = [*mats[0].row(i), *mats[1].row(i)]
             terms += [coef * x[k][j] for j, coef in enumerate(row) if coef != 0]
-        rows.append(sp.nfloat(sp.Add(*terms), 10))
+        expr = sp.Add(*terms)      # floats to 10 digits, integers stay integers
+        rows.append(expr.xreplace({f: sp.Float(f, 10) for f in expr.atoms(sp.Float)}))
     return rows
+
+
+def _vehicle_dir(args):
+    """The models folder holding reference-vehicle.toml, and a usable --out folder."""
+    from .loader import models_dir
+    folder = models_dir(args.models_dir)
+    if not (folder / "reference-vehicle.toml").is_file():
+        raise FileNotFoundError(f"models folder {str(folder)!r}: no reference-vehicle.toml "
+                                f"there (pass --models-dir)")
+    if Path(args.out).exists() and not Path(args.out).is_dir():
+        raise ValueError(f"--out {args.out!r} exists and is not a folder")
+    return folder
 
 
 def cmd_reproduce(args):
     from .reproduce import reproduce
-    toml = Path(args.models_dir) / "reference-vehicle.toml"
-    if not toml.is_file():
-        raise FileNotFoundError(f"--models-dir {args.models_dir!r}: no reference-vehicle.toml "
-                                f"there")
-    if Path(args.out).exists() and not Path(args.out).is_dir():
-        raise ValueError(f"--out {args.out!r} exists and is not a folder")
-    reproduce(args.out, n_freq=args.n_freq, models_dir=args.models_dir, progress=True)
+    folder = _vehicle_dir(args)
+    reproduce(args.out, n_freq=args.n_freq, models_dir=folder, progress=True)
     return 0
 
 
 def cmd_optimize(args):
     from .design import optimize_cli
+    args.models_dir = _vehicle_dir(args)
     return optimize_cli(args)
 
 
@@ -141,6 +162,11 @@ def _n_freq(text):
     return n
 
 
+def _index_choices():
+    from .design import INDICES
+    return list(INDICES)
+
+
 def _parser():
     p = _Parser(prog="symrail", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
@@ -148,12 +174,17 @@ def _parser():
     g.add_argument("models", nargs="*", help="model files (default: every models/*.py)")
     g.add_argument("--check", action="store_true",
                    help="exit 1 naming every generated module that is not up to date")
-    g.add_argument("--models-dir", default="models")
-    g.add_argument("--out", default="generated")
+    g.add_argument("--models-dir", default=None,
+                   help="folder of the model files (default: ./models, else the checkout's)")
+    g.add_argument("--out", default=None,
+                   help="folder for the generated modules (default: generated/ beside the "
+                        "models folder; ./generated for model files given by path; created "
+                        "if missing)")
     g.set_defaults(func=cmd_generate)
     sh = sub.add_parser("show", help="print a model's derived equations")
-    sh.add_argument("model", nargs="?", default="models/secondary_suspension.py",
-                    help="model file or name in models/ (default: secondary_suspension)")
+    sh.add_argument("model", nargs="?", default="secondary_suspension",
+                    help="model file, or name of a file in models/ (default: "
+                         "secondary_suspension)")
     sh.add_argument("--element", choices=["suspension", "damper", "coil_spring"],
                     help="for models/secondary_suspension.py: which element to build")
     sh.add_argument("--no-stiffness", dest="stiffness", action="store_false",
@@ -165,15 +196,18 @@ def _parser():
     r.add_argument("--out", default="results", help="output folder (default: results)")
     r.add_argument("--n-freq", type=_n_freq, default=1500,
                    help="frequencies over the TOML's band, >= 1000 (default 1500)")
-    r.add_argument("--models-dir", default="models",
-                   help="folder with reference-vehicle.toml (generated/ beside it)")
+    r.add_argument("--models-dir", default=None,
+                   help="folder with reference-vehicle.toml, generated/ beside it (default: "
+                        "./models, else the checkout's)")
     r.set_defaults(func=cmd_reproduce)
     o = sub.add_parser("optimize", help="search c and kb for the lowest comfort index")
     o.add_argument("--out", default="results", help="output folder (default: results)")
-    o.add_argument("--index", default="Wb_rms",
-                   help="comfort index, worst over the floor points: a key of "
-                        "symrail.design.INDICES (default Wb_rms)")
+    o.add_argument("--index", default="Wb_rms", choices=_index_choices(),
+                   help="comfort index, worst over the floor points (default Wb_rms)")
     o.add_argument("--surge", action="store_true", help="also tune the coil-spring surge mass")
+    o.add_argument("--models-dir", default=None,
+                   help="folder with reference-vehicle.toml, generated/ beside it (default: "
+                        "./models, else the checkout's)")
     o.set_defaults(func=cmd_optimize)
     return p
 

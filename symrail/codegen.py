@@ -269,16 +269,23 @@ def write_module(text: str, path) -> Path:
 
 def load_model(path, **options):
     """Import ``models/NAME.py`` (by path) and return ``(build(**options), module)``."""
+    from .loader import models_dir
     path = Path(path)
-    if not path.is_file() and path.suffix == "" and (Path("models") / f"{path}.py").is_file():
-        path = Path("models") / f"{path}.py"          # `symrail show damper`
+    try:
+        folder = models_dir()
+    except FileNotFoundError:
+        folder = None
+    if (not path.is_file() and path.suffix == "" and len(path.parts) == 1 and folder
+            and (folder / f"{path}.py").is_file()):
+        path = folder / f"{path}.py"          # `symrail show damper`, from any folder
     if path.is_dir():
         raise ValueError(f"model file {str(path)!r} is a folder, not a file (models/NAME.py)")
     if not path.is_file():
-        known = sorted(p.stem for p in Path("models").glob("*.py")) if Path("models").is_dir() \
-            else []
+        known = sorted(p.stem for p in folder.glob("*.py") if not p.name.startswith("_")) \
+            if folder else []
         raise FileNotFoundError(f"model file {str(path)!r} does not exist"
-                                + (f"; models here: {', '.join(known)}" if known else ""))
+                                + (f"; models in {str(folder)!r}: {', '.join(known)}"
+                                   if known else ""))
     if path.suffix != ".py":
         raise ValueError(f"model file {str(path)!r} is not a Python file (models/NAME.py with "
                          f"a build(**options) function)")
@@ -293,7 +300,12 @@ def load_model(path, **options):
                          f"{err.msg}") from None
     if not callable(getattr(module, "build", None)):
         raise ValueError(f"model file {str(path)!r} has no build(**options) function")
-    return module.build(**options), module
+    model = module.build(**options)
+    from .model import Model
+    if not isinstance(model, Model):
+        raise TypeError(f"model file {str(path)!r}: build() must return a symrail Model, "
+                        f"got {type(model).__name__}")
+    return model, module
 
 
 def _exec(model, text) -> types.ModuleType:

@@ -94,7 +94,7 @@ def _band(func, band, f):
     lo, hi = max(lo, float(f[0])), min(hi, float(f[-1]))
     if lo >= hi:
         raise ValueError(f"{func}: band={band!r} does not overlap the grid "
-                         f"[{f[0]!r}, {f[-1]!r}] Hz")
+                         f"[{float(f[0]):g}, {float(f[-1]):g}] Hz")
     return lo, hi
 
 

@@ -6,7 +6,7 @@ import importlib.util
 import sys
 from pathlib import Path
 
-__all__ = ["generated_dir", "import_generated"]
+__all__ = ["generated_dir", "import_generated", "models_dir"]
 
 
 def generated_dir(directory=None) -> Path:
@@ -18,6 +18,29 @@ def generated_dir(directory=None) -> Path:
     if here.is_dir():
         return here
     return Path(__file__).resolve().parent.parent / "generated"
+
+
+def models_dir(directory=None) -> Path:
+    """The folder of model files: ``directory``, else ``./models``, else the ``models/``
+    folder beside the symrail package (a source checkout), so that the command line works
+    from any folder.
+
+    Raises
+    ------
+    FileNotFoundError
+        When ``directory`` is not given and neither folder exists.
+    """
+    if directory is not None:
+        return Path(directory)
+    here = Path.cwd() / "models"
+    if here.is_dir():
+        return here
+    beside = Path(__file__).resolve().parent.parent / "models"
+    if beside.is_dir():
+        return beside
+    raise FileNotFoundError(f"no models/ folder in {str(Path.cwd())!r} and none beside the "
+                            f"symrail package; run from a symrail checkout or pass "
+                            f"--models-dir")
 
 
 def import_generated(name: str, directory=None):

@@ -210,7 +210,7 @@ def _no_duplicates(pairs):
 
 def _read_json(path, damping, modal_mass):
     try:
-        with open(path, encoding="utf-8") as fh:
+        with open(path, encoding="utf-8-sig") as fh:
             doc = json.load(fh, object_pairs_hook=_no_duplicates)   # NaN: rejected below
     except json.JSONDecodeError as exc:
         raise ModalFileError(path, f"line {exc.lineno} column {exc.colno}", exc.msg) from None
@@ -222,7 +222,7 @@ def _read_json(path, damping, modal_mass):
 
 
 def _read_csv(path, damping, modal_mass):
-    with open(path, newline="", encoding="utf-8") as fh:
+    with open(path, newline="", encoding="utf-8-sig") as fh:   # -sig: Excel's "CSV UTF-8"
         reader = csv.reader(fh)
         header, rows = None, []
         for row in reader:
@@ -237,8 +237,11 @@ def _read_csv(path, damping, modal_mass):
         raise ModalFileError(path, "header", "no header line (expected 'mode,f_hz,...')")
     where = f"line {header_line} (header)"
     if header[0] != "mode" or "f_hz" not in header:
+        hint = next((f"; the file looks {name}-separated, symrail reads comma-separated "
+                     f"values" for sep, name in ((";", "semicolon"), ("\t", "tab"))
+                     if len(header) == 1 and sep in header[0]), "")
         raise ModalFileError(path, where, f"columns {header[:4]}...: expected 'mode' first "
-                                          "and an 'f_hz' column")
+                                          f"and an 'f_hz' column{hint}")
     if len(set(header)) != len(header):
         raise ModalFileError(path, where, f"duplicate column names in {header}")
     points = [_name(c, path, where) for c in header if c not in _CSV_FIXED]

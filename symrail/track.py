@@ -61,7 +61,9 @@ Sources (coefficients in the units of the source, converted in one place):
 
 from __future__ import annotations
 
+import difflib
 import math
+import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -201,18 +203,31 @@ def known_spectra() -> tuple:
     return tuple(SPECTRA)
 
 
+ALIASES = {"erri-b176-low": "erri-low", "erri-b176-high": "erri-high",
+           "ore-b176-low": "erri-low", "ore-b176-high": "erri-high",
+           "ore-low": "erri-low", "ore-high": "erri-high"}
+"""Other names of the spectra (after lower-casing, spaces and underscores as ``-``)."""
+
+
 def get_spectrum(spectrum) -> Spectrum:
-    """Return the :class:`Spectrum` for a name (or the Spectrum itself)."""
+    """Return the :class:`Spectrum` for a name (or the Spectrum itself).
+
+    Names ignore case, and spaces or underscores stand for ``-``: ``"ERRI B176 low"``,
+    ``"erri_low"`` and ``"erri-low"`` are the same spectrum (see :data:`ALIASES`).
+    """
     if isinstance(spectrum, Spectrum):
         return spectrum
     if not isinstance(spectrum, str):
         raise TypeError(f"spectrum: expected a name (str) or a Spectrum, got "
                         f"{type(spectrum).__name__} {spectrum!r}")
-    try:
-        return SPECTRA[spectrum]
-    except KeyError:
-        raise ValueError(f"spectrum: unknown name {spectrum!r}; known spectra: "
-                         f"{', '.join(SPECTRA)}") from None
+    key = re.sub(r"[\s_]+", "-", spectrum.strip().lower())
+    key = ALIASES.get(key, key)
+    if key in SPECTRA:
+        return SPECTRA[key]
+    close = difflib.get_close_matches(key, list(SPECTRA) + list(ALIASES), n=1)
+    hint = f" (did you mean {ALIASES.get(close[0], close[0])!r}?)" if close else ""
+    raise ValueError(f"spectrum: unknown name {spectrum!r}{hint}; known spectra: "
+                     f"{', '.join(SPECTRA)} (case, spaces and underscores are ignored)")
 
 
 def source_wavelength_range(spectrum) -> tuple:

@@ -470,7 +470,7 @@ CASES = [
          CliExit, ("error:", "--n-freq", "'2'", ">= 1000")),
     Case("symrail optimize", "hostile expression as --index",
          lambda: cli("optimize", "--index", HOSTILE, "--out", "/nonexistent/never_written"),
-         CliExit, ("error:", "__import__", "comfort index", "Wb_rms")),
+         CliExit, ("error:", "__import__", "--index", "invalid choice", "Wb_rms")),
     Case("symrail", "unknown command",
          lambda: cli("frobnicate"), CliExit, ("error:", "'frobnicate'", "generate")),
 ]

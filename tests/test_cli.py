@@ -98,3 +98,52 @@ def test_check_flags_a_changed_model_whatever_the_sympy(tmp_path):
     path.write_text(_as_if_written_by(path.read_text(), "9.9", "_x0 = -c", "_x0 = -1.0*c"))
     r = _check(tmp_path)
     assert r.returncode == 1 and "sources changed" in r.stderr
+
+
+def _run_in(cwd, *args):
+    return subprocess.run([PYTHON, "-m", "symrail", *args], cwd=cwd, env=subprocess_env(),
+                          capture_output=True, text=True, timeout=300)
+
+
+def test_commands_work_from_any_folder(tmp_path):
+    # no models/ here: the checkout's models/ and generated/ are used
+    r = _run_in(tmp_path, "show", "damper")
+    assert r.returncode == 0, r.stderr
+    assert "c*kb*s/(c*s + kb)" in r.stdout                  # the damper's closed form
+    r = _run_in(tmp_path, "generate", "--check")
+    assert r.returncode == 0 and "up to date" in r.stdout, r.stderr
+    r = _run_in(tmp_path, "show", "no_such_model")
+    assert r.returncode == 2 and "no_such_model" in r.stderr and "damper" in r.stderr
+    r = _run_in(tmp_path, "reproduce", "--models-dir", str(tmp_path))
+    assert r.returncode == 2 and "no reference-vehicle.toml" in r.stderr
+
+
+def test_show_a_model_without_a_grounded_element(tmp_path):
+    (tmp_path / "quarter.py").write_text(
+        "from symrail.components import Input, Mass, Spring\n"
+        "from symrail.model import Model\n"
+        "def build():\n"
+        "    m = Model('quarter')\n"
+        "    m.add(Input('z_base'), Mass('body', m=1000.0),\n"
+        "          Spring('spring', a='body', b='z_base', k=4e4))\n"
+        "    return m\n")
+    r = _run_in(tmp_path, "show", "quarter.py", "--state-space")
+    assert r.returncode == 0, r.stderr
+    # m x'' + k (x - u) = 0, printed with the model's symbols
+    assert "body*k_spring + body''*m_body - k_spring*z_base = 0" in r.stdout
+    assert "No blocked transfer stiffness" in r.stdout
+
+
+def test_model_file_whose_build_returns_no_model(tmp_path):
+    (tmp_path / "ret42.py").write_text("def build():\n    return 42\n")
+    r = _run_in(tmp_path, "show", "ret42.py")
+    assert r.returncode == 2 and r.stderr.count("\n") == 1
+    assert "build() must return a symrail Model, got int" in r.stderr
+
+
+def test_optimize_lists_its_indices_and_refuses_a_file_as_out(tmp_path):
+    r = run("optimize", "--index", "bad")
+    assert r.returncode == 2 and "Wb_rms" in r.stderr and "Wz" in r.stderr
+    (tmp_path / "afile").write_text("")
+    r = run("optimize", "--out", str(tmp_path / "afile"))
+    assert r.returncode == 2 and "exists and is not a folder" in r.stderr

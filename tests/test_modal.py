@@ -87,6 +87,20 @@ def test_csv_reader(tmp_path):
     np.testing.assert_array_equal(table.shapes, [[1.0, -0.5], [1.0, 0.25]])
 
 
+def test_excel_csv_with_byte_order_mark_and_a_semicolon_hint(tmp_path):
+    # Excel's "CSV UTF-8" starts with the byte-order mark EF BB BF
+    text = "mode,f_hz,zeta,modal_mass,p1\nbounce,0,0,40000,1\n"
+    (tmp_path / "bom.csv").write_bytes(b"\xef\xbb\xbf" + text.encode())
+    table = read_modal_table(tmp_path / "bom.csv")
+    assert table.names == ("bounce",) and table.points == ("p1",)
+    doc = '{"modes": [{"name": "b", "f": 1.5, "modal_mass": 2.0, "phi": {"p": 1.0}}]}'
+    (tmp_path / "bom.json").write_bytes(b"\xef\xbb\xbf" + doc.encode())
+    assert read_modal_table(tmp_path / "bom.json").frequencies[0] == 1.5
+    (tmp_path / "semi.csv").write_text(text.replace(",", ";"))
+    with pytest.raises(ModalFileError, match=r"semi\.csv: line 1 \(header\): .*semicolon-sep"):
+        read_modal_table(tmp_path / "semi.csv")
+
+
 def test_json_and_toml_readers(tmp_path):
     doc = {"carbody": {"mass": 1.0, "modes": [
         {"name": "b1", "f": 3.5, "modal_mass": 2.0, "phi": {"x": 0.5, "y": -1.0}},

@@ -209,6 +209,18 @@ def test_unknown_name_lists_known():
         assert name in str(err.value)
     with pytest.raises(TypeError, match="spectrum"):
         track.spatial_psd(3, 1.0)
+    with pytest.raises(ValueError, match=r"'erri-lo' \(did you mean 'erri-low'\?\)"):
+        track.spatial_psd("erri-lo", 1.0)
+
+
+def test_names_ignore_case_spaces_and_underscores():
+    # the reference TOML writes the spectrum as "ERRI B176 low"
+    omega = np.array([0.05, 0.5, 2.0])
+    want = track.spatial_psd("erri-low", omega)
+    for name in ("ERRI B176 low", "ERRI-LOW", "erri_low", " Erri Low "):
+        assert track.get_spectrum(name) is track.get_spectrum("erri-low")
+        np.testing.assert_array_equal(track.spatial_psd(name, omega), want)
+    assert track.get_spectrum("FRA_3").name == "fra-3"
 
 
 @pytest.mark.parametrize("bad", [0.0, -1.0, np.nan, np.inf, [1.0, -2.0], []])
