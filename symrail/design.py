@@ -280,53 +280,129 @@ def _nearest(axis, value):
     return int(np.argmin(np.abs(np.log(axis) - math.log(value))))
 
 
-def figure(result: DesignResult):
-    """Index contour over (c, kb) with optimum and nominal, and the low/high trade-off.
+_INDEX_LABEL = {
+    "Wb_rms": "Wb-weighted rms [m/s$^2$]",
+    "Wb_p95": "Wb rms, 95th percentile of 5-s values [m/s$^2$]",
+    "Wz": "Sperling Wz [-]",
+}
+"""Index name -> colour-bar label (with unit) of :func:`figure`."""
 
-    With ``ms`` tuned, the contour is the grid slice nearest the optimum ``ms``.
-    Returns a matplotlib ``Figure`` (Agg canvas).
-    """
-    from symrail.plots import figure as new_figure
-    fig, axes = new_figure(1, 2, figsize=(11.5, 4.4))
-    ax, ax2 = axes[0]
-    c, kb = result.grid["c"], result.grid["kb"]
-    z = result.grid_index
-    title = f"{result.index} {INDICES[result.index][0]} (worst floor point)"
-    if z.ndim == 3:
-        k = _nearest(result.grid["ms"], result.optimum["ms"])
-        z = z[:, :, k]
-        title += f", ms = {result.grid['ms'][k]:.3g} kg"
-    cs = ax.contourf(c, kb, z.T, levels=np.geomspace(z.min(), z.max(), 16), cmap="viridis")
-    fig.colorbar(cs, ax=ax)
-    ax.plot(result.optimum["c"], result.optimum["kb"], "r*", ms=14, label="optimum",
-            clip_on=False, zorder=5)
-    ax.plot(result.nominal["c"], result.nominal["kb"], "wo", mec="k", ms=8, label="nominal",
-            clip_on=False, zorder=5)
+
+def _contour_levels(z):
+    """Contour levels at round values (steps 1, 2, 2.5 or 5 x 10^n) spanning ``z``."""
+    from matplotlib.ticker import MaxNLocator
+    lo, hi = float(np.min(z)), float(np.max(z))
+    if not hi > lo:
+        hi = lo + max(abs(lo), 1.0) * 1e-3
+    levels = MaxNLocator(nbins=25, steps=[1, 2, 2.5, 5, 10]).tick_values(lo, hi)
+    return levels[(levels < hi) | np.r_[True, levels[:-1] < hi]]
+
+
+def _contour(ax, c, kb, z, levels, title):
+    cs = ax.contourf(c, kb, z.T, levels=levels, cmap="viridis")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("damper c [N s/m]")
     ax.set_ylabel("mounting stiffness kb [N/m]")
-    ax.set_title(title, fontsize=10)
-    ax.legend(fontsize=8)
+    ax.set_title(title, fontsize=9, pad=10)   # room above for markers on the upper bound
+    return cs
+
+
+def _marker(ax, name, xy, label):
+    style = {"optimum": dict(marker="*", color="r", mec="k", mew=0.6, ms=15),
+             "nominal": dict(marker="o", color="w", mec="k", ms=8)}[name]
+    # clip_on=False: a marker on a bound (the axes edge) is drawn whole, not half
+    ax.plot(*xy, ls="none", label=label, clip_on=False, zorder=5, **style)
+
+
+def figure(result: DesignResult):
+    """Index contour over (c, kb) with optimum and nominal, and the low/high trade-off.
+
+    With ``ms`` tuned, the contour is the grid slice nearest the optimum ``ms`` (with
+    the optimum); when the grid slice nearest the nominal ``ms`` is another one, a
+    second contour shows that slice with the nominal point (same colour levels).  Each
+    contour's title names its slice.  The right-hand panel is the split of the
+    Wb-weighted rms into :data:`LOW_BAND` and :data:`HIGH_BAND` along ``c`` (grid
+    points at the ``kb`` and ``ms`` nearest the optimum), whatever the index; its
+    title says so when the index is not ``Wb_rms``.
+    Returns a matplotlib ``Figure`` (Agg canvas).
+    """
+    from symrail.plots import figure as new_figure
+    c, kb = result.grid["c"], result.grid["kb"]
+    opt, nom = result.optimum, result.nominal
+    z = result.grid_index
+    index_label = _INDEX_LABEL.get(result.index, f"{result.index} {INDICES[result.index][0]}")
+    unit = INDICES[result.index][0].replace("^2", "$^2$")
+    i_opt = f"optimum: {result.index} = {result.index_optimum:.3g} {unit}"
+    i_nom = f"nominal: {result.index} = {result.index_nominal:.3g} {unit}"
+    panels = []   # (slice of z, title, markers)
+    if z.ndim == 3:
+        ms = result.grid["ms"]
+        k_opt, k_nom = _nearest(ms, opt["ms"]), _nearest(ms, nom["ms"])
+        both = k_opt == k_nom
+        markers = [("optimum", f"{i_opt}, ms = {opt['ms']:.3g} kg")]
+        if both:
+            markers.append(("nominal", f"{i_nom}, ms = {nom['ms']:.3g} kg"))
+        panels.append((z[:, :, k_opt], f"grid slice ms = {ms[k_opt]:.3g} kg, nearest the "
+                       f"optimum ms = {opt['ms']:.3g} kg" + (
+                           f"\nand the nominal ms = {nom['ms']:.3g} kg" if both else ""),
+                       markers))
+        if not both:
+            panels.append((z[:, :, k_nom], f"grid slice ms = {ms[k_nom]:.3g} kg, nearest the "
+                           f"nominal ms = {nom['ms']:.3g} kg",
+                           [("nominal", f"{i_nom}, ms = {nom['ms']:.3g} kg")]))
+    else:
+        panels.append((z, "", [("optimum", i_opt), ("nominal", i_nom)]))
+    n = len(panels)
+    fig, axes = new_figure(1, n + 1, figsize=(5.2 * n + 5.6, 4.8),
+                           width_ratios=[1.0] * n + [0.95])
+    levels = _contour_levels(np.concatenate([p[0].ravel() for p in panels]))
+    for ax, (zz, where, markers) in zip(axes[0], panels):
+        title = f"{result.index}, worst floor point" + (f"\n{where}" if where else "")
+        cs = _contour(ax, c, kb, zz, levels, title)
+        for name, label in markers:
+            _marker(ax, name, (opt["c"], opt["kb"]) if name == "optimum" else
+                    (nom["c"], nom["kb"]), label)
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=1,
+                  frameon=False)
+    from matplotlib.ticker import MaxNLocator
+    cbar = fig.colorbar(cs, ax=list(axes[0, :n]), shrink=0.95)
+    cbar.set_label(index_label)
+    cbar.locator = MaxNLocator(nbins=8, steps=[1, 2, 2.5, 5, 10])
+    cbar.update_ticks()
+
+    ax2 = axes[0, n]
     t = result.tradeoff
-    sel = np.isclose(t["kb"], kb[_nearest(kb, result.optimum["kb"])])
+    kb_sel = kb[_nearest(kb, opt["kb"])]
+    sel = np.isclose(t["kb"], kb_sel)
+    where = f"kb = {kb_sel:.3g} N/m"
     if "ms" in t:
-        sel &= np.isclose(t["ms"], result.grid["ms"][_nearest(result.grid["ms"],
-                                                               result.optimum["ms"])])
+        ms_sel = result.grid["ms"][_nearest(result.grid["ms"], opt["ms"])]
+        sel &= np.isclose(t["ms"], ms_sel)
+        where += f", ms = {ms_sel:.3g} kg"
     order = np.argsort(t["c"][sel])
     c_sel = t["c"][sel][order]
-    for p in result.outputs:
+    i_best = int(np.argmin(np.abs(np.log(c_sel) - math.log(opt["c"]))))
+    best = []
+    for j, p in enumerate(result.outputs):
         x, y = t[f"low_rms_{p}"][sel][order], t[f"high_rms_{p}"][sel][order]
-        ax2.plot(x, y, "o-", label=p)
-        for i in (0, -1):
-            ax2.annotate(f"c = {c_sel[i]:.3g}", (x[i], y[i]), fontsize=7,
-                         textcoords="offset points", xytext=(4, 4))
+        ax2.plot(x, y, "o-", label=p, color=f"C{j}")
+        best.append((x[i_best], y[i_best]))
+        # low c: soft, bottom right of the curve (label below); high c: top left (above)
+        for i, offset, ha in ((0, (0, -12), "center"), (-1, (4, 4), "left")):
+            ax2.annotate(f"c = {c_sel[i]:.3g}", (x[i], y[i]), fontsize=7, ha=ha,
+                         textcoords="offset points", xytext=offset)
+    ax2.plot(*np.transpose(best), ls="none", marker="*", color="r", mec="k", mew=0.6, ms=13,
+             zorder=5, clip_on=False, label=f"grid c nearest the optimum ({c_sel[i_best]:.3g})")
     ax2.set_xlabel(f"Wb rms {LOW_BAND[0]}-{LOW_BAND[1]} Hz [m/s$^2$]")
     ax2.set_ylabel(f"Wb rms {HIGH_BAND[0]:g}-{HIGH_BAND[1]:g} Hz [m/s$^2$]")
-    ax2.set_title(f"trade-off along c (kb = {kb[_nearest(kb, result.optimum['kb'])]:.3g} N/m)",
-                  fontsize=9)
+    title = f"trade-off along c: Wb-weighted rms by band\n({where})"
+    if result.index != "Wb_rms":
+        title += f"\nbands of the Wb rms, not of the optimised {result.index}"
+    ax2.set_title(title, fontsize=9)
+    ax2.margins(x=0.12, y=0.08)    # room for the end-point labels inside the axes
     ax2.grid(True, alpha=0.3)
-    ax2.legend(fontsize=8)
+    ax2.legend(fontsize=8, loc="center right")   # the curves fill the left and the bottom
     return fig
 
 

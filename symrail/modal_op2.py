@@ -37,6 +37,18 @@ __all__ = ["read_op2", "check_records", "table_from_op2"]
 _RIGID_LAMBDA = (2 * math.pi * 0.1) ** 2   # [(rad/s)^2] tolerance for a rigid-body mode
 
 
+def _byte_order(first):
+    """``">"`` or ``"<"``: the order in which the opening record of an OP2 file, 4 or 8 bytes
+    long (pyNastran's rule), has equal length markers on both sides; else None."""
+    for order in "><":
+        if len(first) < 4:
+            return None
+        (n,) = struct.unpack(order + "i", first[:4])
+        if n in (4, 8) and len(first) >= n + 8 and first[n + 4:n + 8] == first[:4]:
+            return order
+    return None
+
+
 def check_records(path):
     """Check that ``path`` is a sequence of Fortran records, as every OP2 file is.
 
@@ -51,12 +63,10 @@ def check_records(path):
     """
     size = os.path.getsize(path)
     with open(path, "rb") as fh:
-        head = fh.read(4)
-        order = next((o for o in "<>" if len(head) == 4
-                      and 0 < struct.unpack(o + "i", head)[0] <= size - 8), None)
+        order = _byte_order(fh.read(16))
         if order is None:
-            raise ModalFileError(path, "record 1 (byte 0)", "not a binary OP2 file (its first "
-                                 "4 bytes are not a Fortran record length)")
+            raise ModalFileError(path, "record 1 (byte 0)", "not a binary OP2 file (it does "
+                                 "not open with a 4- or 8-byte Fortran record)")
         offset, number = 0, 1
         while offset < size:
             fh.seek(offset)
@@ -66,7 +76,10 @@ def check_records(path):
                 raise ModalFileError(path, where, f"file ends inside a length marker "
                                      f"({size} bytes)")
             (n,) = struct.unpack(order + "i", marker)
-            if n < 0 or offset + 8 + n > size:
+            if n < 0:
+                raise ModalFileError(path, where, f"negative record length {n}: the file is "
+                                     f"damaged")
+            if offset + 8 + n > size:
                 raise ModalFileError(path, where, f"length {n} runs past the end of the file "
                                      f"({size} bytes): the file is truncated or damaged")
             fh.seek(offset + 4 + n)

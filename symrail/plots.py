@@ -8,18 +8,65 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["figure", "stiffness_panel", "psd_panel", "save"]
+__all__ = ["figure", "suptitle", "stiffness_panel", "psd_panel", "save"]
 
 
-def figure(nrows=1, ncols=1, **kwargs):
-    """A matplotlib figure and axes on the non-interactive Agg canvas."""
+def figure(nrows=1, ncols=1, width_ratios=None, height_ratios=None, **kwargs):
+    """A matplotlib figure and a 2-D array of axes on the non-interactive Agg canvas
+    (constrained layout); ``width_ratios`` / ``height_ratios`` size the columns / rows,
+    other keywords go to ``Figure``."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     kwargs.setdefault("figsize", (5.5 * ncols, 3.8 * nrows))
     fig = Figure(layout="constrained", **kwargs)
     FigureCanvasAgg(fig)
-    axes = fig.subplots(nrows, ncols, squeeze=False)
+    axes = fig.subplots(nrows, ncols, squeeze=False, width_ratios=width_ratios,
+                        height_ratios=height_ratios)
     return fig, axes
+
+
+def _text_width(fig, text, fontsize):
+    """[px] rendered width of one line of ``text`` on ``fig`` (mathtext measured as drawn)."""
+    from matplotlib.text import Text
+    t = Text(0, 0, text, fontsize=fontsize)
+    t.set_figure(fig)
+    get = getattr(fig.canvas, "get_renderer", None)
+    return t.get_window_extent(get() if get else fig._get_renderer()).width
+
+
+def _wrap(fig, text, fontsize, width):
+    """Lines of ``text`` no wider than ``width`` [px]: explicit newlines are kept; a line
+    breaks after "; " where it can (clauses stay whole), else between words."""
+    def fits(line):
+        return _text_width(fig, line, fontsize) <= width
+
+    def greedy(pieces):
+        lines, line = [], ""
+        for piece in pieces:
+            trial = f"{line} {piece}" if line else piece
+            if line and not fits(trial):
+                lines.append(line)
+                line = piece
+            else:
+                line = trial
+        return lines + [line]
+
+    out = []
+    for para in text.split("\n"):
+        clauses = para.split("; ")
+        for line in greedy([c + ";" for c in clauses[:-1]] + clauses[-1:]):
+            out += [line] if fits(line) else greedy(line.split(" "))
+    return "\n".join(out)
+
+
+def suptitle(fig, text, fontsize=10, **kwargs):
+    """``fig.suptitle(text)`` wrapped to the figure's width (95 %), so no line is cut off.
+
+    Explicit newlines are kept; long lines break after "; " where possible, else between
+    words.  Returns the suptitle ``Text``.
+    """
+    width = 0.95 * fig.bbox.width
+    return fig.suptitle(_wrap(fig, text, fontsize, width), fontsize=fontsize, **kwargs)
 
 
 def stiffness_panel(ax_mag, ax_phase, f_hz, curves, title):

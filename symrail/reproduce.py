@@ -162,25 +162,37 @@ def _style(i):
     return {"color": f"C{i}", "lw": 1.2}
 
 
+def _kg(ms):
+    """A surge mass as printed on the figures: one decimal (19.4 kg, 38.2 kg)."""
+    return f"{ms:.1f} kg"
+
+
+def _surge(st, ms):
+    """The surge frequency of surge mass ``ms`` as printed on the figures (37.9 Hz, 27.0 Hz):
+    the Studies' f_surge / f_surge_27, computed from the TOML's ks and ms."""
+    return f"{st.f_surge if ms == st.ms_nominal else st.f_surge_27:.1f} Hz"
+
+
 def write_figures(st: Studies, out: Path, comfort_rows):
     """The PNG figures of the studies."""
     f, kbs = st.f_hz, st.kb_factors
     v_kmh = st.speed * 3.6
-    nominal = (f"nominal c = {st.c:.3g} N s/m, kb = {st.kb:.3g} N/m, surge {st.f_surge:.1f} Hz "
-               f"(ms = {st.ms_nominal:g} kg); factors multiply the nominal value")
+    nominal = (f"nominal c = {st.c:.3g} N s/m, kb = {st.kb:.3g} N/m, surge "
+               f"{_surge(st, st.ms_nominal)} (ms = {_kg(st.ms_nominal)}); factors multiply the "
+               f"nominal value")
     track = f"V = {v_kmh:g} km/h, {st.spectrum} track, rear input delayed by d/V"
     fig, ax = plots.figure(2, 1, figsize=(6, 6))
     plots.stiffness_panel(ax[0, 0], ax[1, 0], f,
                           [(f"kb x {k:g}", st.damper[i], _style(i)) for i, k in enumerate(kbs)],
                           "Fig. 2a: dynamic stiffness of a single damper")
-    fig.suptitle(nominal, fontsize=8)
+    plots.suptitle(fig, nominal, fontsize=8)
     plots.save(fig, out / "fig2a.png")
     fig, ax = plots.figure(2, 1, figsize=(6, 6))
     K = st.suspension[st.ms_nominal]
     plots.stiffness_panel(ax[0, 0], ax[1, 0], f,
                           [(f"kb x {k:g}", K[i], _style(i)) for i, k in enumerate(kbs)],
                           "Fig. 2b: whole secondary suspension (per bogie)")
-    fig.suptitle(nominal, fontsize=8)
+    plots.suptitle(fig, nominal, fontsize=8)
     plots.save(fig, out / "fig2b.png")
     fig, ax = plots.figure(2, 3, figsize=(15, 7.5))
     for j, point in enumerate(POINTS):
@@ -190,51 +202,52 @@ def write_figures(st: Studies, out: Path, comfort_rows):
         plots.psd_panel(ax[1, j], f, [(f"kb x {k:g}", st.psd_of(kb_factor=k)[j], _style(i))
                                       for i, k in enumerate(kbs)],
                         f"({'def'[j]}) kb sensitivity, {_LABEL[point]}")
-    fig.suptitle(f"Fig. 4: floor acceleration PSD; {track}\n{nominal}", fontsize=10)
+    plots.suptitle(fig, f"Fig. 4: floor acceleration PSD; {track}\n{nominal}", fontsize=10)
     plots.save(fig, out / "fig4.png")
     fig, ax = plots.figure(2, 1, figsize=(6, 6))
     curves = []
     for i, k in enumerate(kbs):
-        curves.append((f"kb x {k:g}, {st.f_surge:.0f} Hz surge", st.suspension[st.ms_nominal][i],
-                       _style(i)))
-        curves.append((f"kb x {k:g}, {st.f_surge_27:.0f} Hz surge", st.suspension[st.ms_27][i],
+        curves.append((f"kb x {k:g}, surge {_surge(st, st.ms_nominal)}",
+                       st.suspension[st.ms_nominal][i], _style(i)))
+        curves.append((f"kb x {k:g}, surge {_surge(st, st.ms_27)}", st.suspension[st.ms_27][i],
                        {**_style(i), "ls": "--"}))
     plots.stiffness_panel(ax[0, 0], ax[1, 0], f, curves,
                           "Fig. 5: coil-spring resonance, whole suspension (per bogie)")
-    fig.suptitle(f"surge mass {st.ms_nominal:g} kg (solid) and {st.ms_27:g} kg (dashed)",
-                 fontsize=8)
+    plots.suptitle(fig, f"surge mass {_kg(st.ms_nominal)} (solid, surge "
+                        f"{_surge(st, st.ms_nominal)}) and {_kg(st.ms_27)} (dashed, surge "
+                        f"{_surge(st, st.ms_27)})", fontsize=8)
     plots.save(fig, out / "fig5.png")
     fig, ax = plots.figure(1, 2, figsize=(12, 4.2))
-    for j, (ms, fs) in enumerate(((st.ms_nominal, st.f_surge), (st.ms_27, st.f_surge_27))):
+    for j, ms in enumerate((st.ms_nominal, st.ms_27)):
         plots.psd_panel(ax[0, j], f, [(f"kb x {k:g}", st.psd_of(kb_factor=k, ms_kg=ms)[0],
                                        _style(i)) for i, k in enumerate(kbs)],
-                        f"({'ab'[j]}) surge mode {fs:.0f} Hz (ms = {ms:g} kg): front floor")
-    fig.suptitle(f"Fig. 6: effect of the coil-spring resonance; {track}", fontsize=10)
+                        f"({'ab'[j]}) surge mode {_surge(st, ms)} (ms = {_kg(ms)}): front floor")
+    plots.suptitle(fig, f"Fig. 6: effect of the coil-spring resonance; {track}", fontsize=10)
     plots.save(fig, out / "fig6.png")
     _comfort_figure(st, comfort_rows, out)
 
 
 def _comfort_figure(st, rows, out):
-    fig, ax = plots.figure(1, 2, figsize=(13, 4.5))
-    labels = [f"c x{cf:g}, kb x{kf:g}, surge "
-              f"{st.f_surge if ms == st.ms_nominal else st.f_surge_27:.0f} Hz"
-              for cf, kf, ms in st.configs]
+    fig, ax = plots.figure(1, 2, figsize=(13, 4.8))
+    labels = [f"c x{cf:g}, kb x{kf:g}, surge {_surge(st, ms)}" for cf, kf, ms in st.configs]
     x = np.arange(len(st.configs))
     for a, index, unit in ((ax[0, 0], "Wb_rms", "[m/s$^2$]"), (ax[0, 1], "Wz", "[-]")):
         vals = {(r[0], r[1], r[2], r[3]): float(r[5]) for r in rows if r[4] == index}
+        top = 0.0
         for j, point in enumerate(POINTS):
             y = [vals[(_g(cf), _g(kf), _g(ms), point)] for cf, kf, ms in st.configs]
             a.bar(x + (j - 1) * 0.27, y, width=0.27, label=_LABEL[point])
-        a.set_xticks(x, labels, rotation=60, fontsize=7)
+            top = max(top, *y)
+        a.set_xticks(x, labels, rotation=40, ha="right", rotation_mode="anchor", fontsize=7)
         a.set_ylabel(f"{index} {unit}")
         a.set_title(f"{'Wb-weighted rms (EN 12299)' if index == 'Wb_rms' else 'Sperling Wz'}, "
-                    f"0.5-30 Hz")
-        a.legend(fontsize=8)
+                    f"0.5-30 Hz, by floor point", fontsize=10)
+        # bars start at zero (a cut axis exaggerates differences); headroom for the legend
+        a.set_ylim(0.0, 1.2 * top if top > 0 else 1.0)
+        a.legend(fontsize=8, ncol=3, loc="upper right")
         a.grid(True, axis="y", alpha=0.3)
-        allv = list(vals.values())
-        span = max(allv) - min(allv)
-        if span > 0:
-            a.set_ylim(min(allv) - 0.15 * span, max(allv) + 0.15 * span)
+    plots.suptitle(fig, f"Comfort indices per configuration; V = {st.speed * 3.6:g} km/h, "
+                        f"{st.spectrum} track", fontsize=10)
     plots.save(fig, out / "comfort.png")
 
 
