@@ -22,7 +22,11 @@ def positive(func: str, name: str, value, unit: str = "") -> float:
     """
     import numpy as np
     where = f" [{unit}]" if unit else ""
-    if isinstance(value, (bool, str)) or value is None or np.ndim(value) != 0:
+    try:
+        scalar = np.ndim(value) == 0
+    except ValueError:          # a ragged sequence
+        scalar = False
+    if isinstance(value, (bool, str)) or value is None or not scalar:
         raise TypeError(f"{func}: {name} must be a real number{where}, got {value!r}")
     try:
         v = float(value)

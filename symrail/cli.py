@@ -14,7 +14,8 @@ __all__ = ["main"]
 
 def _model_files(paths, folder):
     if paths:
-        return [Path(p) for p in paths]
+        return [folder / f"{p}.py" if (folder and Path(p).suffix == "" and len(Path(p).parts) == 1
+                                       and not Path(p).is_file()) else Path(p) for p in paths]
     files = sorted(p for p in folder.glob("*.py") if not p.name.startswith("_"))
     if not files:
         raise FileNotFoundError(f"no model files (*.py) in {str(folder)!r}; pass model files "
@@ -27,12 +28,19 @@ def cmd_generate(args):
     from .staleness import compare
     from .loader import models_dir
     stale = []
-    folder = None if args.models else models_dir(args.models_dir)
-    out = Path(args.out) if args.out else (folder.parent / "generated" if folder
-                                           else Path("generated"))
+    try:
+        folder = models_dir(args.models_dir).resolve()
+    except FileNotFoundError:
+        if not args.models:
+            raise
+        folder = None                    # model files given by path, no models/ folder
     for path in _model_files(args.models, folder):
         model, module = load_model(path)
-        source = f"{folder.name}/{path.name}" if folder else str(path)
+        # a model of the models folder goes to generated/ beside it; others to ./generated
+        inside = folder is not None and path.resolve().parent == folder
+        out = Path(args.out) if args.out else (folder.parent / "generated" if inside
+                                               else Path("generated"))
+        source = f"{folder.name}/{path.name}" if inside else str(path)
         text = generate_source(model, source=source, source_files=model_sources(module))
         target = out / f"{path.stem}.py"
         if args.check:
@@ -162,9 +170,9 @@ def _n_freq(text):
     return n
 
 
-def _index_choices():
-    from .design import INDICES
-    return list(INDICES)
+INDEX_CHOICES = ("Wb_rms", "Wb_p95", "Wz")
+"""The names of symrail.design.INDICES (kept here so the parser does not import scipy;
+tests/test_cli.py checks that the two agree)."""
 
 
 def _parser():
@@ -202,7 +210,7 @@ def _parser():
     r.set_defaults(func=cmd_reproduce)
     o = sub.add_parser("optimize", help="search c and kb for the lowest comfort index")
     o.add_argument("--out", default="results", help="output folder (default: results)")
-    o.add_argument("--index", default="Wb_rms", choices=_index_choices(),
+    o.add_argument("--index", default="Wb_rms", choices=INDEX_CHOICES,
                    help="comfort index, worst over the floor points (default Wb_rms)")
     o.add_argument("--surge", action="store_true", help="also tune the coil-spring surge mass")
     o.add_argument("--models-dir", default=None,

@@ -35,9 +35,9 @@ def models_dir(directory=None) -> Path:
     here = Path.cwd() / "models"
     if here.is_dir():
         return here
-    beside = Path(__file__).resolve().parent.parent / "models"
-    if beside.is_dir():
-        return beside
+    checkout = Path(__file__).resolve().parent.parent     # a source checkout, not site-packages
+    if (checkout / "models").is_dir() and (checkout / "pyproject.toml").is_file():
+        return checkout / "models"
     raise FileNotFoundError(f"no models/ folder in {str(Path.cwd())!r} and none beside the "
                             f"symrail package; run from a symrail checkout or pass "
                             f"--models-dir")

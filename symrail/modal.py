@@ -193,8 +193,10 @@ def _table_from_doc(doc, path, damping, modal_mass):
 
 def _read_toml(path, damping, modal_mass):
     try:
-        with open(path, "rb") as fh:
-            doc = tomllib.load(fh)
+        with open(path, encoding="utf-8-sig") as fh:     # -sig: a byte-order mark is allowed
+            doc = tomllib.loads(fh.read())
+    except UnicodeDecodeError as exc:
+        raise ModalFileError(path, f"byte {exc.start}", "not UTF-8 text") from None
     except tomllib.TOMLDecodeError as exc:
         raise ModalFileError(path, "TOML syntax", str(exc)) from None
     return _table_from_doc(doc, path, damping, modal_mass)

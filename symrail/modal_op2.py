@@ -12,7 +12,8 @@ frequency is ``f = sqrt(lambda) / (2 pi)`` [Hz] from the eigenvalue lambda
 round-off size and either sign (e.g. -1.7e-8 and 4.7e-9); every
 ``|lambda| < (2 pi 0.1 Hz)^2`` is taken as a rigid-body mode, f = 0 exactly,
 and a more negative eigenvalue is an error.
-OP2 files have no modal damping: ``damping=`` applies to every mode.
+OP2 files have no modal damping: ``damping=`` applies to every elastic mode;
+rigid-body modes (f = 0) get none, as :class:`symrail.components.ModalBody` requires.
 Modes are named ``mode_<Nastran mode number>``.
 
 Before pyNastran sees the file, :func:`check_records` walks its Fortran record
@@ -190,5 +191,6 @@ def table_from_op2(op2, path, *, damping, modal_mass, direction, subcase=None):
                                  "negative beyond a rigid-body mode's round-off")
         freq.append(0.0 if abs(lam) < _RIGID_LAMBDA else math.sqrt(lam) / (2 * math.pi))
         _mode_values(path, f"{where} mode {n}", freq[-1], damping, m)
-    return _build(path, [f"mode_{n}" for n in modes], freq, [damping] * len(modes),
+    return _build(path, [f"mode_{n}" for n in modes], freq,
+                  [0.0 if fi == 0 else damping for fi in freq],
                   list(masses), [str(n) for n in nodes], shapes)

@@ -220,7 +220,7 @@ def get_spectrum(spectrum) -> Spectrum:
     if not isinstance(spectrum, str):
         raise TypeError(f"spectrum: expected a name (str) or a Spectrum, got "
                         f"{type(spectrum).__name__} {spectrum!r}")
-    key = re.sub(r"[\s_]+", "-", spectrum.strip().lower())
+    key = re.sub(r"[\s_-]+", "-", spectrum.strip().lower())
     key = ALIASES.get(key, key)
     if key in SPECTRA:
         return SPECTRA[key]

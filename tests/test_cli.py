@@ -147,3 +147,29 @@ def test_optimize_lists_its_indices_and_refuses_a_file_as_out(tmp_path):
     (tmp_path / "afile").write_text("")
     r = run("optimize", "--out", str(tmp_path / "afile"))
     assert r.returncode == 2 and "exists and is not a folder" in r.stderr
+
+
+def test_index_choices_are_the_design_indices():
+    from symrail.cli import INDEX_CHOICES
+    from symrail.design import INDICES
+    assert set(INDEX_CHOICES) == set(INDICES)
+
+
+def test_generate_with_models_dir_dot_and_bare_names(tmp_path):
+    import shutil
+    shutil.copytree(REPO / "models", tmp_path / "proj" / "models")
+    shutil.copytree(REPO / "generated", tmp_path / "proj" / "generated")
+    models = tmp_path / "proj" / "models"
+    r = _run_in(models, "generate", "--check", "--models-dir", ".")
+    assert r.returncode == 0 and "up to date" in r.stdout, r.stderr
+    assert not (models / "generated").exists()
+    # a bare name is looked up in --models-dir, not in the checkout
+    text = (models / "damper.py").read_text()
+    (models / "damper.py").write_text(text + "\n# changed copy\n")
+    r = _run_in(tmp_path, "generate", "--check", "--models-dir", str(models), "damper")
+    assert r.returncode == 1 and "sources changed" in r.stderr
+    r = _run_in(tmp_path, "generate", "--models-dir", str(models), "damper")
+    assert r.returncode == 0, r.stderr
+    written = (tmp_path / "proj" / "generated" / "damper.py").read_text()
+    assert "from models/damper.py." in written.splitlines()[0]
+    assert not (tmp_path / "generated").exists()

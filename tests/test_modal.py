@@ -96,6 +96,9 @@ def test_excel_csv_with_byte_order_mark_and_a_semicolon_hint(tmp_path):
     doc = '{"modes": [{"name": "b", "f": 1.5, "modal_mass": 2.0, "phi": {"p": 1.0}}]}'
     (tmp_path / "bom.json").write_bytes(b"\xef\xbb\xbf" + doc.encode())
     assert read_modal_table(tmp_path / "bom.json").frequencies[0] == 1.5
+    toml = '[[modes]]\nname = "b"\nf = 2.5\nmodal_mass = 2.0\nphi = { p = 1.0 }\n'
+    (tmp_path / "bom.toml").write_bytes(b"\xef\xbb\xbf" + toml.encode())
+    assert read_modal_table(tmp_path / "bom.toml").frequencies[0] == 2.5
     (tmp_path / "semi.csv").write_text(text.replace(",", ";"))
     with pytest.raises(ModalFileError, match=r"semi\.csv: line 1 \(header\): .*semicolon-sep"):
         read_modal_table(tmp_path / "semi.csv")

@@ -10,6 +10,7 @@ needs numpy < 2); .ci/run runs this file in a second environment that has it.
 """
 
 import os
+import struct
 from pathlib import Path
 
 import numpy as np
@@ -59,7 +60,10 @@ def test_real_op2_frequencies_masses_and_units():
     np.testing.assert_allclose(table.frequencies[N_RIGID:], cycles[N_RIGID:], rtol=1e-6)
     assert table.frequencies[N_RIGID] == pytest.approx(1.698800, rel=1e-6)
     np.testing.assert_allclose(table.modal_masses, gen_mass * SLINCH * INCH**2, rtol=1e-12)
-    np.testing.assert_allclose(table.damping, 0.01)
+    np.testing.assert_array_equal(table.damping[:N_RIGID], 0.0)      # rigid: no damping
+    np.testing.assert_allclose(table.damping[N_RIGID:], 0.01)
+    from symrail.components import ModalBody
+    assert ModalBody("structure", table=table).table is table        # usable as it comes
 
 
 def test_real_op2_shapes_match_the_binary_records():
@@ -154,14 +158,21 @@ def test_op2_the_test_writes_gives_its_own_modes(tmp_path):
 
 
 def damaged_files(tmp_path):
-    """(file, the record the message must name, what it must say)."""
+    """(file, the record the message must name, what it must say); the record numbers and
+    byte offsets come from the independent record walk of tests/nastran_raw.py."""
     good = ASSEMBLE.read_bytes()
-    cases = {"truncated.op2": (good[:60000], r"record 724 \(byte 59456\)", "past the end"),
-             "cut.op2": (good[:59456 + 2], r"record 724 \(byte 59456\)", "inside a length"),
+    starts = [off - 4 for off, _ in nastran_raw._with_offsets(good)]   # 4-byte markers
+    k = next(i for i, start in enumerate(starts) if start > 60000) - 1  # record cut at 60000
+    cut = f"record {k + 1} \\(byte {starts[k]}\\)"
+    second = f"record 2 \\(byte {starts[1]}\\)"
+    n2 = starts[2] - starts[1] - 8                                   # record 2's length
+    end2 = starts[2] - 4                                             # its closing marker
+    cases = {"truncated.op2": (good[:60000], cut, "past the end"),
+             "cut.op2": (good[:starts[k] + 2], cut, "inside a length"),
              "text.op2": (b"GRID, 1, , 0.0, 0.0, 0.0\n", r"record 1 \(byte 0\)", "not a binary"),
              "empty.op2": (b"", r"record 1 \(byte 0\)", "not a binary"),
-             "marker.op2": (good[:28] + b"\x05" + good[29:], r"record 2 \(byte 12\)",
-                            r"markers differ \(12 .* 5 after\)")}
+             "marker.op2": (good[:end2] + b"\x05" + good[end2 + 1:], second,
+                            rf"markers differ \({n2} .* 5 after\)")}
     for name, (data, where, what) in cases.items():
         (tmp_path / name).write_bytes(data)
         yield tmp_path / name, where, what
@@ -170,8 +181,6 @@ def damaged_files(tmp_path):
 def test_damaged_op2_files_name_the_record(tmp_path):
     from symrail.modal_op2 import check_records
     check_records(ASSEMBLE)                                                # a sound file passes
-    # the record structure of the sound file, counted independently
-    assert len(list(nastran_raw.records(ASSEMBLE))) > 724
     for path, where, what in damaged_files(tmp_path):
         with pytest.raises(ModalFileError, match=rf"{path.name}: {where}: .*{what}"):
             check_records(path)
@@ -184,3 +193,26 @@ def test_damaged_op2_files_through_read_modal_table(tmp_path):
             read_modal_table(path)
     with pytest.raises(FileNotFoundError, match="nothere.op2"):
         read_modal_table(tmp_path / "nothere.op2")
+
+
+def test_big_endian_record_markers(tmp_path):
+    # the same records with big-endian markers; a file over 64 MiB whose opening marker
+    # 00 00 00 04 would also read as a plausible little-endian length (67108864)
+    from symrail.modal_op2 import check_records
+    good = ASSEMBLE.read_bytes()
+    big = b"".join(struct.pack(">i", len(rec)) + rec + struct.pack(">i", len(rec))
+                   for _, rec in nastran_raw._with_offsets(good))
+    (tmp_path / "big_endian.op2").write_bytes(big)
+    check_records(tmp_path / "big_endian.op2")
+    starts = [off - 4 for off, _ in nastran_raw._with_offsets(good)]
+    end = starts[3] - 4                                    # record 3's closing marker
+    damaged = big[:end] + struct.pack(">i", 5) + big[end + 4:]
+    (tmp_path / "damaged.op2").write_bytes(damaged)
+    with pytest.raises(ModalFileError, match=rf"damaged\.op2: record 3 \(byte {starts[2]}\): "
+                                             r"length markers differ .* 5 after"):
+        check_records(tmp_path / "damaged.op2")
+    n = 70 * 2**20
+    huge = (struct.pack(">i", 4) + b"\0\0\0\3" + struct.pack(">i", 4)
+            + struct.pack(">i", n) + bytes(n) + struct.pack(">i", n))
+    (tmp_path / "huge.op2").write_bytes(huge)
+    check_records(tmp_path / "huge.op2")

@@ -217,7 +217,7 @@ def test_names_ignore_case_spaces_and_underscores():
     # the reference TOML writes the spectrum as "ERRI B176 low"
     omega = np.array([0.05, 0.5, 2.0])
     want = track.spatial_psd("erri-low", omega)
-    for name in ("ERRI B176 low", "ERRI-LOW", "erri_low", " Erri Low "):
+    for name in ("ERRI B176 low", "ERRI-LOW", "erri_low", " Erri Low ", "erri - low"):
         assert track.get_spectrum(name) is track.get_spectrum("erri-low")
         np.testing.assert_array_equal(track.spatial_psd(name, omega), want)
     assert track.get_spectrum("FRA_3").name == "fra-3"
