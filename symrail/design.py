@@ -438,7 +438,7 @@ def optimize_cli(args) -> int:
     fmt = ", ".join(f"{n} = {v:.4g} {module.UNITS[n]}" for n, v in res.optimum.items())
     print(f"optimum: {fmt}")
     print(f"{res.index} at optimum: {res.index_optimum:.4g} {unit}; at nominal "
-          f"({', '.join(f'{n} = {v:.4g}' for n, v in res.nominal.items())}): "
+          f"({', '.join(f'{n} = {v:.4g} {module.UNITS[n]}' for n, v in res.nominal.items())}): "
           f"{res.index_nominal:.4g} {unit}; improvement {100 * res.improvement:.1f} %")
     print("bounds: " + ", ".join(f"{n} in [{lo:.4g}, {hi:.4g}] {module.UNITS[n]}"
                                  for n, (lo, hi) in bounds.items()))

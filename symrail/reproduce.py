@@ -281,13 +281,14 @@ def reproduce(out="results", n_freq=1500, models_dir="models", generated=None,
 def summary_table(st: Studies, comfort_rows) -> str:
     """Wb-weighted rms [m/s^2] and Sperling Wz per configuration and floor point, as text."""
     vals = {(r[0], r[1], r[2], r[3], r[4]): float(r[5]) for r in comfort_rows}
-    head = f"{'configuration':34s}" + "".join(f"{_LABEL[p]:>8s}" for p in POINTS)
-    lines = [f"Wb-weighted rms [m/s^2] (Wz) over 0.5-30 Hz, V = {st.speed * 3.6:g} km/h, "
-             f"{st.spectrum}", head]
+    head = (f"{'configuration':34s}" + "".join(f"{_LABEL[p]:>8s}" for p in POINTS) + "   "
+            + " ".join(f"{_LABEL[p]:>6s}" for p in POINTS))
+    lines = [f"Over 0.5-30 Hz, V = {st.speed * 3.6:g} km/h, {st.spectrum}:",
+             f"{'':34s}{'Wb-weighted rms [m/s^2]':>24s}   {'Sperling Wz [-]':>20s}", head]
     for cf, kf, ms in st.configs:
         fs = st.f_surge if ms == st.ms_nominal else st.f_surge_27
         key = (_g(cf), _g(kf), _g(ms))
         cells = "".join(f"{vals[(*key, p, 'Wb_rms')]:8.3f}" for p in POINTS)
-        wz = " ".join(f"{vals[(*key, p, 'Wz')]:.2f}" for p in POINTS)
-        lines.append(f"{f'c x{cf:g}, kb x{kf:g}, surge {fs:.0f} Hz':34s}{cells}   ({wz})")
+        wz = " ".join(f"{vals[(*key, p, 'Wz')]:6.2f}" for p in POINTS)
+        lines.append(f"{f'c x{cf:g}, kb x{kf:g}, surge {fs:.1f} Hz':34s}{cells}   {wz}")
     return "\n".join(lines)
