@@ -174,7 +174,8 @@ def test_reproduce_writes_every_file_with_the_contract_columns(tmp_path):
                         "--n-freq", "1000"], cwd=REPO, env=subprocess_env(),
                        capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
-    assert "Wb-weighted rms [m/s^2] (Wz)" in r.stdout and r.stdout.count("surge") >= 10
+    assert "Wb-weighted rms [m/s^2]" in r.stdout and "Sperling Wz [-]" in r.stdout
+    assert r.stdout.count("surge") >= 10
     for name in ("fig2a", "fig2b", "fig4", "fig5", "fig6", "comfort"):
         assert (out / f"{name}.png").stat().st_size > 10_000
     columns = {"stiffness.csv": ["element", "c_factor", "kb_factor", "ms_kg", "f_hz", "re", "im"],
