@@ -412,7 +412,8 @@ def optimize_cli(args) -> int:
     Reads speed, pivot pitch, track spectrum, frequency band and nominal
     suspension from ``<models_dir>/reference-vehicle.toml`` and the model
     from ``<models_dir>/../generated/paper_vehicle.py``.  Bounds: c in
-    [0.1, 4] x nominal, kb in [0.1, 10] x nominal, ms in [0.5, 3] x nominal.
+    [0.1, 4] x nominal, kb in [0.1, 10] x nominal, ms in [0.5, 2] x nominal
+    (log-symmetric, so the nominal ms is the middle slice of the odd search grid).
     """
     from symrail.loader import import_generated
     from symrail.plots import save
@@ -427,7 +428,7 @@ def optimize_cli(args) -> int:
     f = np.linspace(run["f_min"], run["f_max"], _CLI_FREQUENCIES)
     bounds = {"c": (0.1 * susp["c"], 4.0 * susp["c"]), "kb": (0.1 * susp["kb"], 10.0 * susp["kb"])}
     if args.surge:
-        bounds["ms"] = (0.5 * susp["ms"], 3.0 * susp["ms"])
+        bounds["ms"] = (0.5 * susp["ms"], 2.0 * susp["ms"])
     res = optimize(module, bounds, f, speed, spectrum, d, surge=bool(args.surge),
                    index=args.index, n_grid=7 if args.surge else 9)
     out = Path(args.out)
