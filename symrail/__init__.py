@@ -11,6 +11,11 @@ The sign convention is written once, in :mod:`symrail.conventions`.
 
 __version__ = "0.1.0"
 
+_SUBMODULES = ("carbody", "cli", "codegen", "comfort", "components", "conventions", "derive",
+               "design", "fe", "loader", "modal", "modal_op2", "modal_uff", "modaltable",
+               "model", "outputs", "params", "plots", "reproduce", "response", "staleness",
+               "statespace", "timedomain", "track", "transfer", "vehicle", "weightings")
+
 
 def __getattr__(name):
     """Lazy top-level API (importing symrail stays cheap; sympy loads on first use)."""
@@ -20,4 +25,7 @@ def __getattr__(name):
     if name == "import_generated":
         from .loader import import_generated
         return import_generated
+    if name in _SUBMODULES:                       # symrail.track etc. without an import
+        import importlib
+        return importlib.import_module(f"{__name__}.{name}")
     raise AttributeError(f"module 'symrail' has no attribute {name!r}")

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["positive", "frequencies"]
+__all__ = ["positive", "frequencies", "speed", "MAX_PLAUSIBLE_SPEED"]
 
 
 def positive(func: str, name: str, value, unit: str = "") -> float:
@@ -58,3 +58,19 @@ def frequencies(func: str, f_hz, one_d: bool = False):
         raise ValueError(f"{func}: f_hz must be finite and >= 0 [Hz], got min "
                          f"{float(np.min(f))!r}, max {float(np.max(f))!r}")
     return f
+
+
+MAX_PLAUSIBLE_SPEED = 160.0
+"""[m/s] above this a speed is probably in km/h (the wheel-rail record is 159.7 m/s)."""
+
+
+def speed(func: str, value, name: str = "speed") -> float:
+    """``value`` [m/s] as a finite float > 0; warns (UserWarning) above
+    :data:`MAX_PLAUSIBLE_SPEED`, where it was probably given in km/h."""
+    import warnings
+    v = positive(func, name, value, "m/s")
+    if v > MAX_PLAUSIBLE_SPEED:
+        warnings.warn(f"{func}: {name}={v:g} m/s ({3.6 * v:g} km/h) is faster than any "
+                      f"wheel-rail train; speeds are in m/s: for {v:g} km/h pass "
+                      f"{v / 3.6:.4g}", UserWarning, stacklevel=3)
+    return v

@@ -366,7 +366,7 @@ def frf(f_hz, method="auto", **params):
     -------
     ndarray, complex
         Shape ``(*batch, n_outputs, n_inputs, n_f)`` (python-control's order),
-        in the outputs' units per input unit (e.g. [m/s^2 / m]).
+        in the outputs' units (``OUTPUT_UNITS``) per metre of input (e.g. [m/s^2 / m]).
 
     Notes
     -----
@@ -447,9 +447,16 @@ def to_ss(**params):
 
 
 def to_frd(f_hz, **params):
-    """python-control ``FrequencyResponseData`` of :func:`frf` (scalar parameters)."""
+    """python-control ``FrequencyResponseData`` of :func:`frf` (scalar parameters).
+
+    ``f_hz`` [Hz] must be 1-D and strictly increasing (python-control's frequency axis).
+    """
     import control
     f = _frequencies(f_hz)
+    if np.any(np.diff(f) <= 0):
+        k = int(np.argmax(np.diff(f) <= 0))
+        raise ValueError(f"{MODEL}: to_frd needs strictly increasing f_hz [Hz]; f_hz[{k}] = "
+                         f"{f[k]:g} is followed by {f[k + 1]:g}")
     _values(params, scalar=True)
     return control.frd(frf(f, **params), 2 * np.pi * f, inputs=list(INPUTS),
                        outputs=list(OUTPUTS), name=MODEL)

@@ -180,8 +180,10 @@ def sperling_weighting(f_hz, direction="vertical", form="B"):
     K. V. Gangadharan et al. (the ORE/UIC fit of Sperling's correction
     factor).  For a sinusoid of peak amplitude ``a`` [cm/s^2],
     ``Wz = (a B(f))^0.3``; this matches Sperling's original
-    ``Wz = 0.896 (a^3 F(f) / f)^0.1`` within about 3 % on 0.8-10 Hz (largest next to
-    F's breaks at 5.4 / 5.9 Hz); it is 13-15 % low at 0.5 Hz and 17-22 % low at 30 Hz.
+    ``Wz = 0.896 (a^3 F(f) / f)^0.1`` within 3.3 % on 0.8-10 Hz (vertical -2.6 to
+    +1.0 %, lateral -3.3 to +1.9 %, largest next to F's breaks at 5.4 / 5.9 Hz); Wz is
+    3.5 % (vertical) and 5.7 % (lateral) low at 0.5 Hz, and 13.5 % and 7.6 % low at
+    30 Hz, where B itself is 38 % and 23 % below Sperling's weighting.
     """
     f = frequencies("sperling_weighting", f_hz)
     if direction not in ("vertical", "lateral"):
@@ -221,8 +223,9 @@ def sperling(f_hz, psd, direction="vertical", band=(0.5, 30.0), form="B") -> flo
     band : (float, float) or None
         [Hz] integration band, usually 0.5-30 Hz; ``None`` for the whole grid.
     form : {"B", "classical"}
-        Weighting: the smooth ORE/UIC fit ``B`` (default; within 2 % of Sperling's
-        sinusoid formula on 0.8-10 Hz, 17-22 % low at 30 Hz) or Sperling's
+        Weighting: the smooth ORE/UIC fit ``B`` (default; Wz within 3.3 % of
+        Sperling's sinusoid formula on 0.8-10 Hz, 13.5 % (vertical) and 7.6 %
+        (lateral) low at 30 Hz, see :func:`sperling_weighting`) or Sperling's
         piecewise correction factor (``"classical"``, exact for sinusoids).
     """
     if direction not in ("vertical", "lateral"):

@@ -136,6 +136,12 @@ class DesignResult:
         Output names.
     local : scipy.optimize.OptimizeResult
         The Nelder-Mead run.
+    bounds : dict
+        name -> (lo, hi) [SI], the searched ranges.
+    at_bound : dict
+        name -> ``"lower"`` or ``"upper"`` for each parameter whose optimum lies on a
+        bound (within 0.1 %): the index would fall further outside the searched range,
+        so the optimum is the range's, not the design's.
     """
 
     index: str
@@ -149,6 +155,8 @@ class DesignResult:
     tradeoff: dict
     outputs: tuple
     local: object = field(repr=False)
+    bounds: dict = field(default_factory=dict)
+    at_bound: dict = field(default_factory=dict)
 
 
 def _bounds(module, bounds, surge, params):
@@ -261,8 +269,14 @@ def optimize(module, bounds, f_hz, speed, spectrum, pivot_pitch, surge=False,
     for j, p in enumerate(module.OUTPUTS):
         table[f"low_rms_{p}"] = g_low[:, j]
         table[f"high_rms_{p}"] = g_high[:, j]
+    at_bound = {}
+    for n, v in optimum.items():
+        lo, hi = b[n]
+        if abs(v / lo - 1.0) < 1e-3 or abs(v / hi - 1.0) < 1e-3:
+            at_bound[n] = "lower" if abs(v / lo - 1.0) < 1e-3 else "upper"
     return DesignResult(index, optimum, nominal, i_opt, i_nom, 1.0 - i_opt / i_nom, axes,
-                        g_idx.reshape(mesh[0].shape), table, tuple(module.OUTPUTS), local)
+                        g_idx.reshape(mesh[0].shape), table, tuple(module.OUTPUTS), local,
+                        dict(b), at_bound)
 
 
 def write_csv(result: DesignResult, path):
@@ -443,10 +457,8 @@ def optimize_cli(args) -> int:
           f"{res.index_nominal:.4g} {unit}; improvement {100 * res.improvement:.1f} %")
     print("bounds: " + ", ".join(f"{n} in [{lo:.4g}, {hi:.4g}] {module.UNITS[n]}"
                                  for n, (lo, hi) in bounds.items()))
-    for n, v in res.optimum.items():
-        lo, hi = bounds[n]
-        if min(abs(v / lo - 1.0), abs(v / hi - 1.0)) < 1e-3:
-            print(f"note: {n} ends at its {'lower' if abs(v / lo - 1) < 1e-3 else 'upper'} "
-                  f"bound: the index would fall further outside the searched range")
+    for n, side in res.at_bound.items():
+        print(f"note: {n} ends at its {side} bound: the index would fall further outside "
+              f"the searched range")
     print(f"wrote {out / 'optimize.csv'} and {out / 'optimize.png'}")
     return 0

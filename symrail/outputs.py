@@ -15,6 +15,8 @@ class Output:
     """Base of outputs: a signal ``name``."""
 
     name: str
+    #: SI unit of the signal (the generated modules' ``OUTPUT_UNITS``)
+    unit = ""
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name.isidentifier():
@@ -34,6 +36,7 @@ class Displacement(_Kinematic):
     """Vertical displacement [m] of terminal ``at`` (body point, node, mass or input)."""
 
     order = 0
+    unit = "m"
 
 
 @dataclass(frozen=True)
@@ -41,6 +44,7 @@ class Velocity(_Kinematic):
     """Vertical velocity [m/s] of terminal ``at``."""
 
     order = 1
+    unit = "m/s"
 
 
 @dataclass(frozen=True)
@@ -48,6 +52,7 @@ class Acceleration(_Kinematic):
     """Vertical acceleration [m/s^2] of terminal ``at``."""
 
     order = 2
+    unit = "m/s^2"
 
 
 @dataclass(frozen=True)
@@ -60,6 +65,7 @@ class Force(Output):
 
     elements: tuple = ()
     on: str = ""
+    unit = "N"
 
     def __post_init__(self):
         super().__post_init__()

@@ -30,6 +30,7 @@ import scipy.linalg
 import scipy.signal
 
 from symrail._checks import positive as _positive
+from symrail._checks import speed as _speed
 from symrail.comfort import percentile95, running_rms, weight_time_history
 from symrail.track import delay_s, temporal_psd
 
@@ -104,7 +105,7 @@ def track_realisation(spectrum, speed, duration, fs, seed, pivot_pitch=None, ban
     Realisation
     """
     func = "track_realisation"
-    v = _positive(func, "speed", speed, "m/s")
+    v = _speed(func, speed)
     fs = _positive(func, "fs", fs, "Hz")
     dur = _positive(func, "duration", duration, "s")
     n = int(round(dur * fs))
@@ -273,6 +274,10 @@ def simulate(module_or_ss, t, z_front, z_rear, oversample=4, **params):
                          "(z_front, z_rear)")
     u = []
     for name, z in (("z_front", z_front), ("z_rear", z_rear)):
+        if z is None:
+            raise ValueError(f"simulate: {name} is None (a realisation made without "
+                             f"pivot_pitch has no rear input: pass pivot_pitch to "
+                             f"track_realisation)")
         arr = np.asarray(z, dtype=float)
         if arr.shape != tt.shape or not np.all(np.isfinite(arr)):
             raise ValueError(f"simulate: {name} must be finite with the shape of t "

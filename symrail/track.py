@@ -68,6 +68,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from symrail._checks import speed as _speed
+
 __all__ = [
     "Spectrum",
     "SPECTRA",
@@ -361,7 +363,7 @@ def temporal_psd(spectrum, f_hz, speed, *, wavelength_range=None, two_sided=Fals
     """
     spec = get_spectrum(spectrum)
     f = _real_array("f_hz", f_hz, nonnegative=not two_sided)
-    v = _positive_scalar("speed", speed)
+    v = _speed("temporal_psd", speed)
     omega = TWO_PI * f / v
     return (TWO_PI / v * _psd(spec, omega, wavelength_range, two_sided))[()]
 
@@ -378,7 +380,7 @@ def delay_s(pivot_pitch, speed):
     speed : float
         [m/s] vehicle speed, > 0.
     """
-    return _positive_scalar("pivot_pitch", pivot_pitch) / _positive_scalar("speed", speed)
+    return _positive_scalar("pivot_pitch", pivot_pitch) / _speed("delay_s", speed)
 
 
 def rear_factor(f_hz, pivot_pitch, speed):

@@ -2,6 +2,8 @@
 
 import subprocess
 
+import pytest
+
 from conftest import PYTHON, REPO, subprocess_env
 
 
@@ -173,3 +175,16 @@ def test_generate_with_models_dir_dot_and_bare_names(tmp_path):
     written = (tmp_path / "proj" / "generated" / "damper.py").read_text()
     assert "from models/damper.py." in written.splitlines()[0]
     assert not (tmp_path / "generated").exists()
+
+
+def test_python_api_messages_for_common_slips():
+    import symrail
+    import symrail.codegen as cg
+    with pytest.raises(TypeError, match=r"load_model returns \(model, module\)"):
+        cg.build(cg.load_model(REPO / "models" / "damper.py"))
+    with pytest.raises(ValueError, match=r"'carbdy'.*build\(carbody=None"):
+        cg.load_model(REPO / "models" / "paper_vehicle.py", carbdy=None)
+    # submodules without their own import
+    assert symrail.track.get_spectrum("ERRI B176 low").name == "erri-low"
+    public = {p.stem for p in (REPO / "symrail").glob("*.py") if not p.stem.startswith("_")}
+    assert public == set(symrail._SUBMODULES)

@@ -59,6 +59,12 @@ def test_interface_matches_the_symbolic_model(case):
     for k, v in paper.items():
         if k in module.PARAMETERS:
             assert module.PARAMETERS[k] == v
+    # output units follow the output kind (models/paper_vehicle.py declares Acceleration,
+    # models/secondary_suspension.py and damper.py a Force)
+    kinds = {"paper_vehicle": "m/s^2", "secondary_suspension": "N", "damper": "N"}
+    if label in kinds:
+        assert module.OUTPUT_UNITS == {o: kinds[label] for o in module.OUTPUTS}
+    assert set(module.OUTPUT_UNITS) == set(module.OUTPUTS)
     if label == "paper_vehicle":
         # [TOML] 8 carbody modes + 2 x (2 damper nodes + 4 surge masses) = 20 free dofs;
         # each of the 4 massless damper nodes is one state: 2 x 16 + 4 = 36
@@ -310,3 +316,12 @@ def test_keyword_parameter_name():
 def test_bool_parameter_rejected(suspension_generated):
     with pytest.raises(TypeError, match="'c'"):
         suspension_generated.frf([1.0], c=True)
+
+
+def test_to_frd_needs_increasing_frequencies(paper_generated):
+    frd = paper_generated.to_frd([0.5, 1.0, 2.0])
+    np.testing.assert_allclose(frd.omega, 2 * np.pi * np.array([0.5, 1.0, 2.0]))
+    for bad, where in (([20.0, 1.0, 5.0], r"f_hz\[0\] = 20 is followed by 1"),
+                       ([1.0, 1.0, 2.0], r"f_hz\[0\] = 1 is followed by 1")):
+        with pytest.raises(ValueError, match=where):
+            paper_generated.to_frd(bad)

@@ -184,12 +184,24 @@ def _sperling_classical(a_cm, f, direction):
 @pytest.mark.parametrize("direction", ["vertical", "lateral"])
 @pytest.mark.parametrize("f0", [0.8, 1.0, 2.0, 3.0, 4.0, 5.3, 5.5, 5.8, 6.0, 7.0, 8.0, 10.0])
 def test_sperling_b_curve_against_classical_formula(direction, f0):
-    # the smooth B-curve is a fit of Sperling's piecewise F(f): within 3.2 % of his sinusoid
+    # the smooth B-curve is a fit of Sperling's piecewise F(f): within 3.3 % of his sinusoid
     # formula on 0.8-10 Hz, the largest errors next to F's breaks at 5.4 / 5.9 Hz
     amp = 0.5  # [m/s^2] peak = 50 cm/s^2
     f, psd, f0 = _line_psd(f0, amp, f_max=40.0)
     np.testing.assert_allclose(sperling(f, psd, direction),
-                               _sperling_classical(100 * amp, f0, direction), rtol=0.032)
+                               _sperling_classical(100 * amp, f0, direction), rtol=0.033)
+
+
+@pytest.mark.parametrize("direction, f0, low", [("vertical", 0.5, 0.035), ("lateral", 0.5, 0.057),
+                                                ("vertical", 30.0, 0.135),
+                                                ("lateral", 30.0, 0.076)])
+def test_sperling_b_curve_deviation_at_the_band_ends(direction, f0, low):
+    # the deviations the docstrings and README state, against the sinusoid formula
+    amp = 0.5
+    f, psd, f0 = _line_psd(f0, amp, f_max=40.0)
+    # band=None: a line on the default band edge (0.5 or 30 Hz) would count half
+    ratio = sperling(f, psd, direction, band=None) / _sperling_classical(100 * amp, f0, direction)
+    assert ratio == pytest.approx(1.0 - low, abs=0.001)
 
 
 @pytest.mark.parametrize("direction", ["vertical", "lateral"])

@@ -68,6 +68,24 @@ def test_optimum_no_worse_than_a_coarse_grid(paper_generated, result):
                               "kb": paper_generated.PARAMETERS["kb"]}
     np.testing.assert_allclose(result.improvement,
                                1 - result.index_optimum / result.index_nominal, rtol=1e-12)
+    assert result.bounds == BOUNDS
+    # at_bound names exactly the parameters whose optimum sits on a bound (0.1 %)
+    on = {n: ("lower" if abs(v / BOUNDS[n][0] - 1) < 1e-3 else "upper")
+          for n, v in result.optimum.items()
+          if min(abs(v / BOUNDS[n][0] - 1), abs(v / BOUNDS[n][1] - 1)) < 1e-3}
+    assert result.at_bound == on
+
+
+def test_at_bound_flags_an_optimum_on_the_range_end(paper_generated):
+    # kb only between 0.1x and 0.3x nominal: the softer end is better here (the independent
+    # index: 0.46 against 0.63 m/s^2), so the optimum ends on the lower end of the range
+    kb0 = paper_generated.PARAMETERS["kb"]
+    soft, stiff = (_independent(paper_generated, kb=k * kb0).max() for k in (0.1, 0.3))
+    assert soft < stiff
+    res = optimize(paper_generated, {"c": (3.0e4, 4.0e4), "kb": (0.1 * kb0, 0.3 * kb0)}, F,
+                   SPEED, "erri-low", PITCH, n_grid=3, maxfev=40)
+    assert res.at_bound.get("kb") == "lower"
+    assert res.optimum["kb"] == pytest.approx(0.1 * kb0, rel=1e-3)
 
 
 def test_tradeoff_table(paper_generated, result):

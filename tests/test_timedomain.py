@@ -146,6 +146,10 @@ def test_simulate_module_equals_state_space(paper_generated):
         simulate(paper_generated, r.t, r.z_front, r.z_rear[:-1])
     with pytest.raises(ValueError, match="oversample"):
         simulate(paper_generated, r.t, r.z_front, r.z_rear, oversample=0)
+    front_only = track_realisation("erri-low", SPEED, 5.0, FS, seed=2)
+    assert front_only.z_rear is None
+    with pytest.raises(ValueError, match="z_rear is None.*pass pivot_pitch"):
+        simulate(paper_generated, front_only.t, front_only.z_front, front_only.z_rear)
     with pytest.raises(TypeError, match="parameters"):
         simulate(paper_generated.to_ss(), r.t, r.z_front, r.z_rear, c=1.0)
 

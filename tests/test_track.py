@@ -235,11 +235,22 @@ def test_invalid_omega(bad):
     ({"f_hz": 1.0, "speed": -10.0}, "speed"),
     ({"f_hz": 1.0, "speed": 0.0}, "speed"),
     ({"f_hz": 1.0, "speed": np.nan}, "speed"),
-    ({"f_hz": 1.0, "speed": [1.0, 2.0]}, "speed"),
 ])
 def test_invalid_temporal_inputs(kwargs, argname):
     with pytest.raises(ValueError, match=argname):
         track.temporal_psd("erri-low", **kwargs)
+    with pytest.raises(TypeError, match=r"speed must be a real number \[m/s\]"):
+        track.temporal_psd("erri-low", 1.0, [1.0, 2.0])
+
+
+def test_speed_in_km_h_by_mistake_warns():
+    f = np.array([1.0, 5.0])
+    with pytest.warns(UserWarning, match=r"speed=300 m/s \(1080 km/h\).*pass 83\.33"):
+        track.temporal_psd("erri-low", f, 300.0)
+    with pytest.warns(UserWarning, match="km/h"):
+        track.delay_s(17.5, 250.0)
+    # 574.8 km/h, the wheel-rail record, is 159.7 m/s: no warning (warnings are errors here)
+    track.temporal_psd("erri-low", f, 574.8 / 3.6)
 
 
 @pytest.mark.parametrize("band", ["all", (10.0, 5.0), (0.0, 5.0), (1.0, 2.0, 3.0)])
