@@ -31,3 +31,23 @@ def test_notebook_runs_and_is_stored_without_outputs(path, monkeypatch):
     errors = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])
               if o.get("output_type") == "error"]
     assert not errors
+
+
+def test_notebooks_are_in_step_with_their_generator(tmp_path):
+    import shutil
+    import subprocess
+
+    from conftest import PYTHON, subprocess_env
+    script = REPO / "notebooks" / "make_notebooks.py"
+    r = subprocess.run([PYTHON, str(script), "--check"], capture_output=True, text=True,
+                       env=subprocess_env(), timeout=120)
+    assert r.returncode == 0, r.stderr
+    # the check fails for a notebook edited by hand (in a copy of the folder)
+    copy = tmp_path / "notebooks"
+    shutil.copytree(REPO / "notebooks", copy)
+    edited = nbformat.read(copy / "02_vehicle_response.ipynb", as_version=4)
+    edited.cells[0].source += "\nedited by hand"
+    nbformat.write(edited, copy / "02_vehicle_response.ipynb")
+    r = subprocess.run([PYTHON, str(copy / "make_notebooks.py"), "--check"], capture_output=True,
+                       text=True, env=subprocess_env(), timeout=120)
+    assert r.returncode == 1 and "02_vehicle_response.ipynb" in r.stderr

@@ -1,0 +1,278 @@
+"""Write the notebooks of this folder from the cell sources below (stored without outputs).
+
+    python notebooks/make_notebooks.py           rewrite the notebooks whose cells changed
+    python notebooks/make_notebooks.py --check   exit 1 naming each notebook out of step
+
+Edit the cells here, not in the .ipynb files; tests/test_notebooks.py runs the check and
+executes every notebook.
+"""
+import sys
+from pathlib import Path
+
+import nbformat as nbf
+
+NB = Path(__file__).resolve().parent
+CHECK = "--check" in sys.argv[1:]
+STALE = []
+
+
+def _sources(notebook):
+    return [(c.cell_type, c.source) for c in notebook.cells]
+
+
+def nb(cells, path):
+    n = nbf.v4.new_notebook()
+    n.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    n.cells = [nbf.v4.new_markdown_cell(c[1]) if c[0] == "md" else nbf.v4.new_code_cell(c[1]) for c in cells]
+    old = nbf.read(path, as_version=4) if path.exists() else None
+    if old is not None and _sources(old) == _sources(n):
+        return                                  # unchanged: keep the file (and its cell ids)
+    if CHECK:
+        STALE.append(path.name)
+        return
+    nbf.write(n, path)
+    print(f"wrote {path}")
+
+common = '''import sys
+from pathlib import Path
+ROOT = Path.cwd().resolve().parent if Path.cwd().name == "notebooks" else Path.cwd().resolve()
+sys.path.insert(0, str(ROOT))
+import numpy as np
+import matplotlib.pyplot as plt
+%matplotlib inline
+from IPython.display import display, Math'''
+
+nb([
+("md", "# 01 — Dynamic stiffness of the secondary suspension\n\nThe paper's Section 2: a hydraulic damper (viscous damper `c` in series with the mounting stiffness `kb`), a coil spring (two Kelvin–Voigt halves with the surge mass `ms`), and one bogie's suspension (2 dampers + 4 coil springs in parallel), judged by the dynamic stiffness over 0–30 Hz. Everything below is derived by sympy from the component declarations."),
+("code", common),
+("md", "## The damper: declaration, equations and exact dynamic stiffness"),
+("code", '''from symrail.codegen import load_model, build
+from symrail.transfer import dynamic_stiffness, blocked_transfer_stiffness, s
+
+damper_model, _ = load_model(ROOT / "models" / "damper.py")
+damper_sys = damper_model.derive()
+display(damper_sys)          # the equations of motion, rendered as LaTeX
+K_damper = dynamic_stiffness(damper_model.components, "ground", "z_bogie")
+display(Math(r"K_{\\mathrm{damper}}(s) = " + __import__("sympy").latex(K_damper)))'''),
+("md", "## The coil spring with surge"),
+("code", '''import sympy as sp
+spring_model, _ = load_model(ROOT / "models" / "secondary_suspension.py", element="coil_spring")
+display(spring_model.derive())
+K_spring = dynamic_stiffness(spring_model.components, "ground", "z_bogie")
+display(Math(r"K_{11}(s) = " + sp.latex(K_spring[0, 0]) + r",\\quad K_{12}(s) = " + sp.latex(K_spring[0, 1])))
+from symrail.components import surge_frequency
+print(f"first surge mode: {surge_frequency(5.5e5, 19.4):.2f} Hz")'''),
+("md", "## One bogie's suspension: blocked transfer stiffness"),
+("code", '''bogie_model, _ = load_model(ROOT / "models" / "secondary_suspension.py")
+k_t = blocked_transfer_stiffness(bogie_model.components, "ground", "z_bogie")
+display(Math(r"k_t(s) = " + sp.latex(k_t)))
+values = bogie_model.derive().values()
+print("static stiffness per bogie:", float(k_t.subs(s, 0).subs(values)), "N/m (paper: 1.1e6)")'''),
+("md", "## Sensitivity to the bushing stiffness `kb` (Figs. 2a and 2b)\n\nThe generated modules evaluate a whole sweep in one call: `kb` as an array becomes a batch dimension."),
+("code", '''from symrail.loader import import_generated
+damper = import_generated("damper", ROOT / "generated")
+bogie = import_generated("secondary_suspension", ROOT / "generated")
+f = np.linspace(0.1, 30, 1000)
+kb = 9.5e6 * np.array([0.25, 0.5, 1.0, 2.0])
+Kd = damper.frf(f, kb=kb)[:, 0, 0]          # (4, n_f)
+Ks = bogie.frf(f, kb=kb)[:, 0, 0]
+fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+for k, a, b in zip(kb, Kd, Ks):
+    ax[0].semilogy(f, abs(a), label=f"kb = {k:.3g} N/m")
+    ax[1].semilogy(f, abs(b), label=f"kb = {k:.3g} N/m")
+ax[0].set_title("single damper"); ax[1].set_title("whole suspension (per bogie)")
+for a in ax:
+    a.set_xlabel("frequency [Hz]"); a.set_ylabel("|K| [N/m]"); a.grid(True, which="both", alpha=.3); a.legend()
+# lowering kb lowers the dynamic stiffness (paper, Fig. 2)
+assert np.all(np.abs(Ks[0, f > 10]) < np.abs(Ks[-1, f > 10]))'''),
+("md", "## The surge mode retuned to 27 Hz (Fig. 5)"),
+("code", '''ms27 = 2 * 5.5e5 / (2 * np.pi * 27) ** 2
+K27 = bogie.frf(f, ms=ms27)[0, 0]
+plt.figure(figsize=(6, 4))
+plt.semilogy(f, abs(Ks[2]), label="surge 38 Hz")
+plt.semilogy(f, abs(K27), "--", label=f"surge 27 Hz (ms = {ms27:.2f} kg)")
+plt.xlabel("frequency [Hz]"); plt.ylabel("|K| [N/m]"); plt.legend(); plt.grid(True, which="both", alpha=.3)'''),
+], NB / "01_suspension_dynamic_stiffness.ipynb")
+
+nb([
+("md", "# 02 — The vehicle: modes, FRFs as python-control objects, floor PSDs\n\nThe paper's Sections 3–4: the 8-mode carbody on the front and rear suspensions (20 free dofs), excited by the ERRI B176 low-level track at 300 km/h with the rear bogie delayed by d/V."),
+("code", common),
+("code", '''import control
+from symrail.loader import import_generated
+from symrail.vehicle import load_vehicle
+vehicle = import_generated("paper_vehicle", ROOT / "generated")
+ref = load_vehicle(ROOT / "models" / "reference-vehicle.toml")
+print(len(vehicle.DOFS), "dofs,", len(vehicle.STATES), "states")
+print("inputs:", vehicle.INPUTS, " outputs:", vehicle.OUTPUTS)
+print({k: vehicle.PARAMETERS[k] for k in ("c", "kb", "ks", "cs", "ms")})'''),
+("md", "## The state space and its modes"),
+("code", '''sys_ = vehicle.to_ss()
+wn, zeta, poles = control.damp(sys_, doprint=False)
+order = np.argsort(wn)
+for w, z in list(zip(wn[order], zeta[order]))[::2][:12]:
+    print(f"{w / (2 * np.pi):7.2f} Hz   zeta = {z:.3f}")'''),
+("md", "## Frequency responses as `FrequencyResponseData`"),
+("code", '''f = np.linspace(0.1, 30, 1500)
+frd = vehicle.to_frd(f)
+print(frd)
+print(frd.output_labels, frd.input_labels)   # the model's signal names travel into control
+fig, ax = plt.subplots(figsize=(7, 4))
+H = vehicle.frf(f)
+for j, name in enumerate(vehicle.OUTPUTS):
+    ax.semilogy(f, abs(H[j, 0]), label=f"{name} / z_front")
+ax.set_xlabel("frequency [Hz]"); ax.set_ylabel("|a / z| [1/s^2]"); ax.legend(); ax.grid(True, which="both", alpha=.3)'''),
+("md", "## Floor PSDs: sensitivity to `c` and `kb` (Fig. 4)"),
+("code", '''from symrail.track import temporal_psd
+from symrail.response import psd_response, band_rms
+V = ref["run"]["speed_kmh"] / 3.6
+d = ref["geometry"]["pivot_pitch"]
+Sz = temporal_psd("erri-low", f, V)
+c = 3.8e4 * np.array([0.5, 1.0, 1.5])
+Pc = psd_response(vehicle.frf(f, c=c), f, Sz, d, V)              # (3 c, 3 points, n_f)
+kb = 9.5e6 * np.array([0.25, 0.5, 1.0, 2.0])
+Pk = psd_response(vehicle.frf(f, kb=kb), f, Sz, d, V)
+fig, ax = plt.subplots(2, 3, figsize=(15, 7), sharex=True)
+for j, point in enumerate(vehicle.OUTPUTS):
+    for i in range(3):
+        ax[0, j].semilogy(f, Pc[i, j], label=f"c x {c[i] / 3.8e4:g}")
+    for i in range(4):
+        ax[1, j].semilogy(f, Pk[i, j], label=f"kb x {kb[i] / 9.5e6:g}")
+    ax[0, j].set_title(point); ax[1, j].set_xlabel("frequency [Hz]")
+for a in ax[:, 0]:
+    a.set_ylabel("acceleration PSD [(m/s^2)^2/Hz]")
+for a in ax.flat:
+    a.grid(True, which="both", alpha=.3); a.legend(fontsize=7)
+print("rms 0.5-30 Hz [m/s^2], c sweep:\\n", band_rms(f, Pc, (0.5, 30.0)).round(4))'''),
+("md", "## The geometric filter\n\nFor this symmetric vehicle the centre PSD vanishes at f = (2k+1) V / (2d):"),
+("code", '''fk = (2 * np.arange(4) + 1) * V / (2 * d)
+print(np.round(fk, 3), "Hz")
+print(psd_response(vehicle.frf(fk), fk, temporal_psd("erri-low", fk, V), d, V)[1])'''),
+], NB / "02_vehicle_response.ipynb")
+
+nb([
+("md", "# 03 — Carbody models: analytic beam, FE carbody and an imported modal table\n\nThe carbody can come from an analytic free-free beam, a simplified scikit-fem model, or a modal table file (TOML, CSV, JSON, UFF, Nastran OP2). All give a `ModalTable` that `ModalBody` accepts."),
+("code", common),
+("code", '''from symrail.carbody import beam_modal_table, ei_for_frequency
+from symrail.fe import fe_beam_modes
+from symrail.modal import read_modal_table, write_modal_table
+L, M = 25.0, 40000.0
+points = {"susp_front": 8.75, "susp_rear": -8.75, "floor_front": 8.75, "floor_centre": 0.0, "floor_rear": -8.75}
+EI = ei_for_frequency(L, M, 10.0)
+print(f"EI for a 10 Hz first bending mode: {EI:.4g} N m^2")
+beam = beam_modal_table(L, M, f1=10.0, n_bending=2, points=points)
+fe = fe_beam_modes(L, M, EI, n_elements=30, n_modes=2, points=points)
+toml = read_modal_table(ROOT / "models" / "reference-vehicle.toml")
+for name, t in (("analytic beam", beam), ("FE beam", fe), ("reference TOML", toml)):
+    print(f"{name:15s}", ", ".join(f"{n} {fr:.3f} Hz" for n, fr in zip(t.names, t.frequencies)))'''),
+("md", "## Mode shapes of the first bending mode"),
+("code", '''from symrail.carbody import mode_shape
+x = np.linspace(-L / 2, L / 2, 201)
+plt.figure(figsize=(7, 3.5))
+plt.plot(x, mode_shape(x, L, 1), label="analytic, mode 1")
+plt.plot(x, mode_shape(x, L, 2), label="analytic, mode 2")
+xs = np.array(list(points.values()))
+plt.plot(xs, fe.shapes[:, fe.names.index("bending_1")], "o", label="FE at the points")
+plt.xlabel("x from centre [m]"); plt.ylabel("phi [-]"); plt.legend(); plt.grid(alpha=.3)'''),
+("md", "## A table through a universal file and back"),
+("code", '''import tempfile
+with tempfile.TemporaryDirectory() as tmp:
+    path = Path(tmp) / "carbody.uff"
+    ids = {p: 101 + i for i, p in enumerate(beam.points)}        # UFF names nodes by number
+    write_modal_table(beam, path, node_ids=ids)
+    back = read_modal_table(path, points={i: p for p, i in ids.items()})
+print(back)
+print("largest shape difference after the UFF round trip:", np.abs(back.shapes - beam.shapes).max())'''),
+("md", "## How the first bending frequency changes the floor PSD\n\nThe vehicle model takes any carbody table; build it in memory for each first-bending frequency."),
+("code", '''import importlib.util
+from symrail.codegen import load_model, build
+from symrail.track import temporal_psd
+from symrail.response import psd_response
+V, d = 300 / 3.6, 17.5
+f = np.linspace(0.1, 30, 1200)
+Sz = temporal_psd("erri-low", f, V)
+vehicle = build(load_model(ROOT / "models" / "paper_vehicle.py")[0])
+plt.figure(figsize=(7, 4))
+for f1 in (8.0, 10.0, 12.0):
+    P = psd_response(vehicle.frf(f, f_carbody_bending_1=f1), f, Sz, d, V)[1]
+    plt.semilogy(f, P, label=f"first bending {f1:g} Hz")
+plt.title("centre floor PSD"); plt.xlabel("frequency [Hz]"); plt.ylabel("PSD [(m/s^2)^2/Hz]")
+plt.legend(); plt.grid(True, which="both", alpha=.3)'''),
+("md", "The carbody's modal frequencies are parameters of the generated module (`f_carbody_bending_1` above), so this sweep needs no regeneration; a different set of modes (the FE carbody, an imported table) is a new model: `load_model(..., carbody=table)`. First a check: the reference TOML read through `symrail.modal` gives the very vehicle of `models/paper_vehicle.py`."),
+("code", '''toml_vehicle = build(load_model(ROOT / "models" / "paper_vehicle.py", carbody=toml)[0])
+np.testing.assert_allclose(toml_vehicle.frf(f), vehicle.frf(f), rtol=1e-10)
+print("the TOML table read by symrail.modal gives the same FRFs as models/paper_vehicle.py")'''),
+("md", "## The FE carbody in the vehicle\n\nNow a carbody from the finite-element models: the scikit-fem beam above (rigid modes and two bending modes) merged with the modes of a floor plate (Kirchhoff plate, simply supported along the side sills; at the suspension attachments next to the sills a floor mode moves 0.1 times its centreline amplitude, as in the reference TOML). The tube and floor are taken as uncoupled subsystems (`merge_tables`). The plate is illustrative, not a real floor: 20 m x 2.8 m, 45.5 mm thick, E = 70 GPa, with an effective density of 9400 kg/m^3 that lumps interiors and equipment into it, which puts its modal masses (4-7 t) and first frequency (7.3 Hz) near the reference TOML's floor modes."),
+("code", '''from symrail.fe import fe_plate_modes, merge_tables
+floor_points = {p: x for p, x in points.items() if p.startswith("floor")}
+plate = fe_plate_modes(20.0, 2.8, 0.0455, 7.0e10, 9.4e3, n_modes=3, n_y=8,
+                       points=floor_points, attachment_points={"susp_front": 8.75, "susp_rear": -8.75})
+print("floor plate:", ", ".join(f"{n} {fr:.2f} Hz" for n, fr in zip(plate.names, plate.frequencies)))
+fe_carbody = merge_tables(fe, plate)
+fe_vehicle = build(load_model(ROOT / "models" / "paper_vehicle.py", carbody=fe_carbody)[0])
+plt.figure(figsize=(7, 4))
+for label, veh in (("reference TOML stand-in", vehicle), ("FE beam + floor plate", fe_vehicle)):
+    P = psd_response(veh.frf(f), f, Sz, d, V)
+    plt.semilogy(f, P[1], label=label)
+    rms = np.sqrt(np.trapezoid(P[:, (f >= 0.5)], f[f >= 0.5], axis=-1))
+    print(f"{label:24s} rms 0.5-30 Hz [m/s^2]:",
+          ", ".join(f"{o} {r:.3f}" for o, r in zip(veh.OUTPUTS, rms)))
+plt.title("centre floor PSD, 300 km/h, ERRI low"); plt.xlabel("frequency [Hz]")
+plt.ylabel("PSD [(m/s^2)^2/Hz]"); plt.legend(); plt.grid(True, which="both", alpha=.3)'''),
+], NB / "03_carbody_models.ipynb")
+
+nb([
+("md", "# 04 — Ride comfort, the time domain and suspension design\n\nFrom floor PSDs to the numbers ride comfort is judged by (ISO 2631-1 / EN 12299 weightings, Sperling's Wz), a check of the frequency domain against a simulated run, and a search of the c–kb trade-off the paper leaves open."),
+("code", common),
+("code", '''from symrail.comfort import weighting, weighted_rms, sperling
+f = np.geomspace(0.1, 100, 400)
+plt.figure(figsize=(7, 4))
+for name in ("Wk", "Wd", "Wb", "Wb-bs6841"):
+    plt.loglog(f, abs(weighting(name, f)), label=name)
+plt.xlabel("frequency [Hz]"); plt.ylabel("|W| [-]"); plt.legend(); plt.grid(True, which="both", alpha=.3)
+plt.title("frequency weightings")'''),
+("md", "## Comfort indices of the reference vehicle"),
+("code", '''from symrail.loader import import_generated
+from symrail.track import temporal_psd
+from symrail.response import psd_response
+vehicle = import_generated("paper_vehicle", ROOT / "generated")
+V, d = 300 / 3.6, 17.5
+f = np.linspace(0.1, 30, 1500)
+P = psd_response(vehicle.frf(f), f, temporal_psd("erri-low", f, V), d, V)
+for name, p in zip(vehicle.OUTPUTS, P):
+    print(f"{name:13s} rms {weighted_rms(f, p, None, band=(0.5, 30)):.3f} m/s^2, "
+          f"Wb rms {weighted_rms(f, p, 'Wb', band=(0.5, 30)):.3f} m/s^2, Wz {sperling(f, p):.2f}")'''),
+("md", "## A simulated run against the frequency domain\n\nA seeded track realisation (the rear bogie sees it d/V later), fed to the generated state space; the Welch PSD of the front floor acceleration scatters around the frf-based PSD within its statistical error."),
+("code", '''from symrail.timedomain import track_realisation, simulate, welch_psd, comfort_from_time_history
+run = track_realisation("erri-low", V, duration=200.0, fs=200.0, seed=1, pivot_pitch=d)
+a = simulate(vehicle, run.t, run.z_front, run.z_rear)
+fw, Pw, n_seg = welch_psd(run.t, a, nperseg=4096)
+plt.figure(figsize=(7, 4))
+plt.semilogy(fw, Pw[0], lw=0.8, label=f"Welch, simulated 200 s ({n_seg} segments)")
+plt.semilogy(f, P[0], label="frequency domain")
+plt.xlim(0, 30); plt.ylim(1e-5, 1); plt.xlabel("frequency [Hz]"); plt.ylabel("PSD [(m/s^2)^2/Hz]")
+plt.legend(); plt.grid(True, which="both", alpha=.3)
+values = comfort_from_time_history(run.t, a[0], discard=5.0)
+print({k: round(float(v), 3) for k, v in values.items() if isinstance(v, (float, np.floating))})'''),
+("md", "## The c–kb trade-off\n\nThe worst Wb-weighted rms over the three floor points, on a grid and at the optimum found by `symrail.design.optimize` (what `symrail optimize` runs)."),
+("code", '''from symrail.design import optimize
+res = optimize(vehicle, {"c": (0.1 * 3.8e4, 4 * 3.8e4), "kb": (0.1 * 9.5e6, 10 * 9.5e6)},
+               f, V, "erri-low", d, n_grid=7, maxfev=60)
+print("optimum", {k: f"{v:.3g}" for k, v in res.optimum.items()},
+      f"index {res.index_optimum:.3f} vs nominal {res.index_nominal:.3f} m/s^2")
+print("on a bound of the searched range:", res.at_bound or "none")
+c_axis, kb_axis = res.grid["c"], res.grid["kb"]
+plt.figure(figsize=(6, 4.5))
+cs = plt.contourf(c_axis, kb_axis, res.grid_index.T, levels=15)
+plt.colorbar(cs, label="worst Wb rms [m/s^2]")
+plt.xscale("log"); plt.yscale("log")
+plt.plot(*[res.optimum[k] for k in ("c", "kb")], "r*", ms=12, label="optimum")
+plt.plot(3.8e4, 9.5e6, "wo", label="nominal")
+plt.xlabel("c [N s/m]"); plt.ylabel("kb [N/m]"); plt.legend()'''),
+("md", "Read this optimum with care. `kb` ends on the upper bound of the searched range (`res.at_bound`), so the range, not the design, sets it. The index counts ride comfort only: a damper this soft (c about a quarter of nominal) lets the rigid-body bounce and pitch modes near 1 Hz grow (the 0.5-2 Hz band of `res.tradeoff`), and it says nothing about suspension travel, stability or a stiffer mounting's cost. The absolute levels (Wz above 3, 'uncomfortable' on Sperling's scale, for the nominal vehicle on ERRI low at 300 km/h) depend on the carbody stand-in of the reference TOML: the paper's FE carbody is not published, and notebook 03 shows how much a different carbody changes the floor response."),
+], NB / "04_comfort_and_design.ipynb")
+
+if CHECK:
+    if STALE:
+        print(f"notebooks out of step with make_notebooks.py: {', '.join(STALE)}", file=sys.stderr)
+        sys.exit(1)
+    print("notebooks are in step with make_notebooks.py")
