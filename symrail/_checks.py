@@ -64,13 +64,32 @@ MAX_PLAUSIBLE_SPEED = 160.0
 """[m/s] above this a speed is probably in km/h (the wheel-rail record is 159.7 m/s)."""
 
 
+def _entry(default: str):
+    """(name of the symrail function the user called, warnings stacklevel of the user's line),
+    seen from the caller of this function's caller: checks nested inside symrail then name
+    the function the user called and warn at the user's line, once."""
+    import os
+    import sys
+    package = os.path.dirname(os.path.abspath(__file__)) + os.sep
+    frame, level, entry = sys._getframe(2), 2, default
+    while frame is not None and os.path.abspath(frame.f_code.co_filename).startswith(package):
+        entry, frame, level = frame.f_code.co_name, frame.f_back, level + 1
+    return entry, level
+
+
 def speed(func: str, value, name: str = "speed") -> float:
     """``value`` [m/s] as a finite float > 0; warns (UserWarning) above
-    :data:`MAX_PLAUSIBLE_SPEED`, where it was probably given in km/h."""
+    :data:`MAX_PLAUSIBLE_SPEED`, where it was probably given in km/h.
+
+    Messages name the symrail function the user called (``func`` when called from outside
+    symrail) and the warning points at the user's line, so nested checks of one call show
+    one warning.
+    """
     import warnings
-    v = positive(func, name, value, "m/s")
+    entry, level = _entry(func)
+    v = positive(entry, name, value, "m/s")
     if v > MAX_PLAUSIBLE_SPEED:
-        warnings.warn(f"{func}: {name}={v:g} m/s ({3.6 * v:g} km/h) is faster than any "
+        warnings.warn(f"{entry}: {name}={v:g} m/s ({3.6 * v:g} km/h) is faster than any "
                       f"wheel-rail train; speeds are in m/s: for {v:g} km/h pass "
-                      f"{v / 3.6:.4g}", UserWarning, stacklevel=3)
+                      f"{v / 3.6:.4g}", UserWarning, stacklevel=level)
     return v

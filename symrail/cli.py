@@ -186,8 +186,8 @@ def _parser():
                    help="folder of the model files (default: ./models, else the checkout's)")
     g.add_argument("--out", default=None,
                    help="folder for the generated modules (default: generated/ beside the "
-                        "models folder; ./generated for model files given by path; created "
-                        "if missing)")
+                        "models folder, for its models; ./generated for model files outside "
+                        "it; created if missing)")
     g.set_defaults(func=cmd_generate)
     sh = sub.add_parser("show", help="print a model's derived equations")
     sh.add_argument("model", nargs="?", default="secondary_suspension",

@@ -53,6 +53,7 @@ with ``modal_mass = 40`` in mm-t-s becomes ``phi = 1e-3`` and
 
 from __future__ import annotations
 
+import codecs
 import csv
 import json
 import math
@@ -120,6 +121,12 @@ def _name(value, path, where):
     return value
 
 
+def _default_damping(f, damping):
+    """The ``damping=`` option for a mode whose file gives none: elastic modes only, since a
+    rigid-body mode (f = 0) has no damping ratio (:class:`~symrail.components.ModalBody`)."""
+    return damping if f > 0 else 0.0
+
+
 def _mode_values(path, where, f, zeta, mass):
     """Check the physical ranges of one mode's numbers."""
     if f < 0:
@@ -172,7 +179,8 @@ def _table_from_doc(doc, path, damping, modal_mass):
         if "f" not in mode:
             raise ModalFileError(path, where, "missing frequency 'f' [Hz]")
         f = _number(mode["f"], path, f"{where}.f")
-        z = _number(mode["zeta"], path, f"{where}.zeta") if "zeta" in mode else damping
+        z = (_number(mode["zeta"], path, f"{where}.zeta") if "zeta" in mode
+             else _default_damping(f, damping))
         m = (_number(mode["modal_mass"], path, f"{where}.modal_mass")
              if "modal_mass" in mode else modal_mass)
         _mode_values(path, where, f, z, m)
@@ -193,10 +201,11 @@ def _table_from_doc(doc, path, damping, modal_mass):
 
 def _read_toml(path, damping, modal_mass):
     try:
-        with open(path, encoding="utf-8-sig") as fh:     # -sig: a byte-order mark is allowed
-            doc = tomllib.loads(fh.read())
+        data = Path(path).read_bytes()
+        bom = len(codecs.BOM_UTF8) if data.startswith(codecs.BOM_UTF8) else 0  # allowed
+        doc = tomllib.loads(data[bom:].decode("utf-8"))
     except UnicodeDecodeError as exc:
-        raise ModalFileError(path, f"byte {exc.start}", "not UTF-8 text") from None
+        raise ModalFileError(path, f"byte {exc.start + bom}", "not UTF-8 text") from None
     except tomllib.TOMLDecodeError as exc:
         raise ModalFileError(path, "TOML syntax", str(exc)) from None
     return _table_from_doc(doc, path, damping, modal_mass)
@@ -262,7 +271,8 @@ def _read_csv(path, damping, modal_mass):
             raise ModalFileError(path, where, f"duplicate mode name {name!r}")
         num = {c: _number(cells[col[c]], path, f"{where} column {c!r}", allow_str=True)
                for c in header[1:]}
-        f, z, m = num["f_hz"], num.get("zeta", damping), num.get("modal_mass", modal_mass)
+        f, m = num["f_hz"], num.get("modal_mass", modal_mass)
+        z = num["zeta"] if "zeta" in num else _default_damping(f, damping)
         _mode_values(path, f"{where} ({name!r})", f, z, m)
         names.append(name), freq.append(f), zeta.append(z), mass.append(m)
         shapes.append([num[p] for p in points])
@@ -369,7 +379,8 @@ def read_modal_table(path, *, format=None, points=None, modes=None, units=None,
     mass_unit : {"kg", "t", "g", "lb", "slinch", "slug"}, optional
         Mass unit of the file's modal masses (default kg).
     damping : float
-        [-] modal damping ratio for modes whose file gives none (UFF: 0 = none).
+        [-] modal damping ratio for elastic modes whose file gives none (UFF: 0 = none);
+        rigid-body modes (f = 0) get 0, as :class:`~symrail.components.ModalBody` needs.
     modal_mass : float, optional
         Modal mass (file units) for modes whose file gives none (e.g. ``1.0`` for
         mass-normalised shapes); without it such modes are an error.

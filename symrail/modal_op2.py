@@ -30,7 +30,7 @@ import struct
 
 import numpy as np
 
-from symrail.modal import ModalFileError, _build, _mode_values
+from symrail.modal import ModalFileError, _build, _default_damping, _mode_values
 from symrail.modal_uff import component
 
 __all__ = ["read_op2", "check_records", "table_from_op2"]
@@ -192,5 +192,5 @@ def table_from_op2(op2, path, *, damping, modal_mass, direction, subcase=None):
         freq.append(0.0 if abs(lam) < _RIGID_LAMBDA else math.sqrt(lam) / (2 * math.pi))
         _mode_values(path, f"{where} mode {n}", freq[-1], damping, m)
     return _build(path, [f"mode_{n}" for n in modes], freq,
-                  [0.0 if fi == 0 else damping for fi in freq],
+                  [_default_damping(fi, damping) for fi in freq],
                   list(masses), [str(n) for n in nodes], shapes)

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import pyuff
 
-from symrail.modal import ModalFileError, _build, _mode_values, _NAME
+from symrail.modal import ModalFileError, _build, _default_damping, _mode_values, _NAME
 
 __all__ = ["read_uff", "write_uff", "component"]
 
@@ -95,7 +95,7 @@ def read_uff(path, *, damping, modal_mass, direction):
             raise ModalFileError(path, where, "non-finite values")
         f, m, z = numbers
         m = m if m != 0 else modal_mass
-        z = z if z != 0 else damping
+        z = z if z != 0 else _default_damping(f, damping)
         _mode_values(path, where, f, z, m)
         records.append((where, dset, dict(zip(nodes, values)), f, z, m))
     if not records:

@@ -275,9 +275,9 @@ def simulate(module_or_ss, t, z_front, z_rear, oversample=4, **params):
     u = []
     for name, z in (("z_front", z_front), ("z_rear", z_rear)):
         if z is None:
-            raise ValueError(f"simulate: {name} is None (a realisation made without "
-                             f"pivot_pitch has no rear input: pass pivot_pitch to "
-                             f"track_realisation)")
+            hint = (" (a realisation made without pivot_pitch has no rear input: pass "
+                    "pivot_pitch to track_realisation)" if name == "z_rear" else "")
+            raise ValueError(f"simulate: {name} is None{hint}")
         arr = np.asarray(z, dtype=float)
         if arr.shape != tt.shape or not np.all(np.isfinite(arr)):
             raise ValueError(f"simulate: {name} must be finite with the shape of t "

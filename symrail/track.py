@@ -68,6 +68,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from symrail._checks import positive as _positive
 from symrail._checks import speed as _speed
 
 __all__ = [
@@ -257,12 +258,6 @@ def _real_array(name, value, *, positive=False, nonnegative=False, nonzero=False
     return arr
 
 
-def _positive_scalar(name, value):
-    if np.ndim(value) != 0:
-        raise ValueError(f"{name}: received {value!r}, expected a scalar")
-    return float(_real_array(name, value, positive=True))
-
-
 def _resolve_band(spec, wavelength_range):
     """Return (Omega_min, Omega_max) [rad/m] or None for no truncation."""
     if wavelength_range is None:
@@ -380,7 +375,7 @@ def delay_s(pivot_pitch, speed):
     speed : float
         [m/s] vehicle speed, > 0.
     """
-    return _positive_scalar("pivot_pitch", pivot_pitch) / _speed("delay_s", speed)
+    return _positive("delay_s", "pivot_pitch", pivot_pitch, "m") / _speed("delay_s", speed)
 
 
 def rear_factor(f_hz, pivot_pitch, speed):

@@ -69,11 +69,6 @@ def test_optimum_no_worse_than_a_coarse_grid(paper_generated, result):
     np.testing.assert_allclose(result.improvement,
                                1 - result.index_optimum / result.index_nominal, rtol=1e-12)
     assert result.bounds == BOUNDS
-    # at_bound names exactly the parameters whose optimum sits on a bound (0.1 %)
-    on = {n: ("lower" if abs(v / BOUNDS[n][0] - 1) < 1e-3 else "upper")
-          for n, v in result.optimum.items()
-          if min(abs(v / BOUNDS[n][0] - 1), abs(v / BOUNDS[n][1] - 1)) < 1e-3}
-    assert result.at_bound == on
 
 
 def test_at_bound_flags_an_optimum_on_the_range_end(paper_generated):

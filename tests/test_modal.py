@@ -82,7 +82,7 @@ def test_csv_reader(tmp_path):
     table = read_modal_table(path, damping=0.03)
     assert table.names == ("bounce", "bend") and table.points == ("p1", "p2")
     np.testing.assert_array_equal(table.frequencies, [0.0, 10.5])
-    np.testing.assert_array_equal(table.damping, [0.03, 0.03])     # no zeta column
+    np.testing.assert_array_equal(table.damping, [0.0, 0.03])      # no zeta column; rigid: 0
     np.testing.assert_array_equal(table.modal_masses, [4e4, 6000.0])
     np.testing.assert_array_equal(table.shapes, [[1.0, -0.5], [1.0, 0.25]])
 
@@ -102,6 +102,31 @@ def test_excel_csv_with_byte_order_mark_and_a_semicolon_hint(tmp_path):
     (tmp_path / "semi.csv").write_text(text.replace(",", ";"))
     with pytest.raises(ModalFileError, match=r"semi\.csv: line 1 \(header\): .*semicolon-sep"):
         read_modal_table(tmp_path / "semi.csv")
+
+
+def test_damping_option_leaves_rigid_modes_undamped(tmp_path):
+    # a free-free export: the option damps the elastic mode only, so ModalBody accepts it
+    from symrail.components import ModalBody
+    (tmp_path / "ff.csv").write_text("mode,f_hz,modal_mass,p\nbounce,0,2.0,1.0\nb1,9.0,2.0,1.0\n")
+    (tmp_path / "ff.toml").write_text(
+        '[[modes]]\nname = "bounce"\nf = 0.0\nmodal_mass = 2.0\nphi = { p = 1.0 }\n'
+        '[[modes]]\nname = "b1"\nf = 9.0\nmodal_mass = 2.0\nphi = { p = 1.0 }\n')
+    for name in ("ff.csv", "ff.toml"):
+        table = read_modal_table(tmp_path / name, damping=0.02)
+        np.testing.assert_array_equal(table.damping, [0.0, 0.02])
+        assert ModalBody("body", table=table).table is table
+    # a damping ratio written in the file for a rigid mode stays an error of ModalBody
+    (tmp_path / "z.csv").write_text("mode,f_hz,zeta,modal_mass,p\nbounce,0,0.02,2.0,1.0\n")
+    with pytest.raises(ValueError, match="rigid mode 'bounce'"):
+        ModalBody("body", table=read_modal_table(tmp_path / "z.csv"))
+
+
+def test_toml_decoding_error_names_the_file_offset(tmp_path):
+    data = b"\xef\xbb\xbf" + b'[[modes]]\nname = "\xff"\n'      # 0xff at file byte 21
+    assert data.index(b"\xff") == 21
+    (tmp_path / "bad.toml").write_bytes(data)
+    with pytest.raises(ModalFileError, match=r"bad\.toml: byte 21: not UTF-8"):
+        read_modal_table(tmp_path / "bad.toml")
 
 
 def test_json_and_toml_readers(tmp_path):

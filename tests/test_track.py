@@ -253,6 +253,21 @@ def test_speed_in_km_h_by_mistake_warns():
     track.temporal_psd("erri-low", f, 574.8 / 3.6)
 
 
+def test_speed_warning_once_per_call_at_the_callers_line():
+    # track_realisation checks the speed itself and again inside delay_s and temporal_psd;
+    # the user sees one warning, naming the function called, at the calling line
+    import warnings
+
+    from symrail.timedomain import track_realisation
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("default")
+        track_realisation("erri-low", 300.0, 2.0, 100.0, seed=0, pivot_pitch=17.5)
+    assert len(seen) == 1, [str(w.message) for w in seen]
+    assert seen[0].filename == __file__ and str(seen[0].message).startswith("track_realisation:")
+    with pytest.raises(TypeError, match=r"^rear_factor: speed must be a real number"):
+        track.rear_factor(np.array([1.0]), 17.5, [80.0, 90.0])
+
+
 @pytest.mark.parametrize("band", ["all", (10.0, 5.0), (0.0, 5.0), (1.0, 2.0, 3.0)])
 def test_invalid_wavelength_range(band):
     with pytest.raises(ValueError, match="wavelength_range"):
