@@ -15,6 +15,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import nastran_raw
 from symrail.modal import ModalFileError, read_modal_table
@@ -216,3 +218,31 @@ def test_big_endian_record_markers(tmp_path):
             + struct.pack(">i", n) + bytes(n) + struct.pack(">i", n))
     (tmp_path / "huge.op2").write_bytes(huge)
     check_records(tmp_path / "huge.op2")
+
+
+@settings(derandomize=True, max_examples=150, deadline=None)
+@given(lengths=st.lists(st.integers(0, 40), min_size=1, max_size=12),
+       order=st.sampled_from("<>"), cut=st.floats(0.0, 1.0, exclude_max=True))
+def test_record_check_property(lengths, order, cut):
+    """Any sequence of Fortran records (the first 4 bytes long) passes; the file cut at any
+    byte passes at a record boundary and otherwise names the record the cut falls in."""
+    import tempfile
+
+    from symrail.modal_op2 import check_records
+    payloads = [b"\0\0\0\3"] + [bytes(range(n)) for n in lengths]
+    recs = [struct.pack(order + "i", len(p)) + p + struct.pack(order + "i", len(p))
+            for p in payloads]
+    starts = np.cumsum([0] + [len(r) for r in recs])            # record k starts at starts[k]
+    data = b"".join(recs)
+    n = max(int(cut * len(data)), 12)                          # keep the opening record
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "records.op2"
+        path.write_bytes(data)
+        check_records(path)
+        path.write_bytes(data[:n])
+        if n in starts:
+            check_records(path)
+        else:
+            k = int(np.searchsorted(starts, n, side="right")) - 1
+            with pytest.raises(ModalFileError, match=rf"record {k + 1} \(byte {starts[k]}\)"):
+                check_records(path)
