@@ -149,7 +149,12 @@ class Model:
         if not any(not isinstance(c, Input) for c in self.components):
             raise ModelError(f"Model {self.name!r}: no components besides inputs (add "
                              f"elements, a Mass or a ModalBody)")
-        self.parameters()
+        if not self.inputs:
+            raise ModelError(f"Model {self.name!r}: no inputs; symrail models are driven by "
+                             f"prescribed displacements (add an Input and join an element "
+                             f"to it)")
+        params = self.parameters()
+        self._check_symbols(params)
         valid = self.terminal_names()
         used = set()
         elements = [c for c in self.components if isinstance(c, Element)]
@@ -172,6 +177,20 @@ class Model:
         for o in self.outputs:
             self._check_output(o, valid, {e.name: e for e in elements})
         return self
+
+    def _check_symbols(self, params):
+        """Dofs, inputs and parameters must stay distinct sympy symbols ('.' becomes '_')."""
+        owners = {}
+        named = [(d, "dof") for d in self.dofs] + [(u, "input") for u in self.inputs] \
+            + [(n, "parameter") for n in params]
+        for name, kind in named:
+            symbol = name.replace(".", "_")
+            if symbol in owners:
+                other, other_kind = owners[symbol]
+                raise ModelError(f"Model {self.name!r}: {other_kind} {other!r} and {kind} "
+                                 f"{name!r} would be the same symbol {symbol!r} in the "
+                                 f"equations; rename one of them")
+            owners[symbol] = (name, kind)
 
     def _check_body(self, body, used):
         attached = [p for p in body.points() if f"{body.name}.{p}" in used]

@@ -257,6 +257,13 @@ CASES = [
     Case("model.Model.validate", "element on an unknown terminal (typo)",
          lambda: _model(Input("u"), Mass("m1", m=1.0), Spring("k1", a="m1", b="U", k=1.0))
          .validate(), ModelError, ("'k1'", "b='U'", "'u'", "expected one of")),
+    Case("model.Model.validate", "a Mass named like a damper's node (one symbol for two dofs)",
+         lambda: _model(Input("u"), Mass("hd_node", m=1.0),
+                        HydraulicDamper("hd", a="hd_node", b="u", c=1.0, kb=1.0)).validate(),
+         ModelError, ("'hd_node'", "'hd.node'", "same symbol")),
+    Case("model.Model.validate", "no inputs",
+         lambda: _model(Mass("m1", m=1.0), Spring("k1", a="m1", b="ground", k=1.0)).validate(),
+         ModelError, ("no inputs", "Input")),
     Case("model.Model.validate", "two components with one name",
          lambda: _model(Input("u"), Mass("m1", m=1.0), Spring("m1", a="m1", b="u", k=1.0))
          .validate(), ModelError, ("duplicate name 'm1'", "Mass", "Spring")),

@@ -62,9 +62,11 @@ def test_matrices_symmetric_and_semidefinite(which, paper_system, suspension_sys
 
 # -- LagrangesMethod cross-check ------------------------------------------------------------
 def _small_model():
+    # parameter names differ from the mass names: a dof and a parameter may not share a symbol
     P = {name: Parameter(name, val) for name, val in
-         (("m1", 100.0), ("m2", 50.0), ("k1", 1e4), ("k2", 2e4), ("k3", 5e3), ("c1", 30.0),
+         (("M1", 100.0), ("M2", 50.0), ("k1", 1e4), ("k2", 2e4), ("k3", 5e3), ("c1", 30.0),
           ("c2", 20.0), ("cd", 300.0), ("kbd", 1e5))}
+    P["m1"], P["m2"] = P["M1"], P["M2"]
     model = Model("three_dofs")
     model.add(Input("u"), Mass("m1", m=P["m1"]), Mass("m2", m=P["m2"]),
               KelvinVoigt("kv1", a="m1", b="u", k=P["k1"], c=P["c1"]),
@@ -79,7 +81,7 @@ def _small_model():
 def test_matrices_match_lagranges_method():
     system = _small_model().derive()
     assert system.dofs == ("m1", "m2", "hd.node") and system.inputs == ("u",)
-    m1, m2, k1, k2, k3, c1, c2, cd, kbd = sp.symbols("m1 m2 k1 k2 k3 c1 c2 cd kbd",
+    m1, m2, k1, k2, k3, c1, c2, cd, kbd = sp.symbols("M1 M2 k1 k2 k3 c1 c2 cd kbd",
                                                      positive=True)
     q1, q2, qn, u = dynamicsymbols("q1 q2 qn u")
     q1d, q2d, qnd, ud = (x.diff() for x in (q1, q2, qn, u))
