@@ -325,3 +325,16 @@ def test_to_frd_needs_increasing_frequencies(paper_generated):
                        ([1.0, 1.0, 2.0], r"f_hz\[0\] = 1 is followed by 1")):
         with pytest.raises(ValueError, match=where):
             paper_generated.to_frd(bad)
+
+
+def test_generated_interface_is_read_only_and_listed(paper_generated):
+    with pytest.raises(TypeError):
+        paper_generated.PARAMETERS["c"] = 1.0          # defaults cannot be changed by accident
+    public = {"mck", "output_maps", "abcd", "frf", "to_ss", "to_frd", "PARAMETERS", "UNITS",
+              "DESCRIPTIONS", "OUTPUT_UNITS", "MODEL", "DOFS", "STATES", "INPUTS", "OUTPUTS"}
+    assert set(paper_generated.__all__) == public
+    assert all(hasattr(paper_generated, name) for name in public)
+    import pydoc
+    text = pydoc.render_doc(paper_generated, renderer=pydoc.plaintext)
+    for name in ("frf", "to_ss", "abcd"):
+        assert f"{name}(" in text
