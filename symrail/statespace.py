@@ -42,10 +42,18 @@ class SymbolicStateSpace:
     Attributes
     ----------
     states, inputs, outputs : tuple of str
-        Names; a position state is its dof's name, a velocity state ``<dof>_dot``.
+        Names; a position state is its dof's name, a velocity state ``<dof>_dot``, a damped
+        massless node's state its dof's name.  A state is *shifted* by the inputs where
+        damping joins its dof to an input: ``z = w - G1 u`` with ``w`` the physical
+        displacements and velocities (e.g. a damper node on a moving input is stored as
+        ``node - u``, the velocity of a mass with a dashpot c to an input as
+        ``q' - (c/m) u``).  Outputs ``C z + D u`` are always physical.
     A, B, C, D : sympy.ImmutableMatrix
     Cp, Dp : tuple of 3 sympy.ImmutableMatrix
         Displacement-form output maps for derivative orders 0, 1, 2.
+    G1 : sympy.ImmutableMatrix
+        The state shift (n_states x n_inputs): physical ``w = z + G1 u``; zero rows for
+        unshifted states.  Use it to set physical initial conditions, ``z0 = w0 - G1 u0``.
     """
 
     states: tuple
@@ -57,6 +65,7 @@ class SymbolicStateSpace:
     D: sp.ImmutableMatrix
     Cp: tuple
     Dp: tuple
+    G1: sp.ImmutableMatrix = None
 
 
 def _zero_rows(mat, rows):
@@ -82,7 +91,11 @@ def _is_zero(expr):
 
 
 def state_space(system) -> SymbolicStateSpace:
-    """The proper first-order state space of a :class:`~symrail.derive.SecondOrderSystem`."""
+    """The proper first-order state space of a :class:`~symrail.derive.SecondOrderSystem`.
+
+    States are named after their dofs and may be shifted by the inputs (see
+    :class:`SymbolicStateSpace`, attribute ``G1``).
+    """
     M, C, K = sp.Matrix(system.M), sp.Matrix(system.C), sp.Matrix(system.K)
     Cu, Ku = sp.Matrix(system.Cu), sp.Matrix(system.Ku)
     n, m = len(system.dofs), len(system.inputs)
@@ -144,7 +157,8 @@ def state_space(system) -> SymbolicStateSpace:
     Cp, Dp = _displacement_form(system, kin)
     return SymbolicStateSpace(tuple(states), system.inputs, system.outputs,
                               sp.ImmutableMatrix(A), sp.ImmutableMatrix(B),
-                              sp.ImmutableMatrix(Cz), sp.ImmutableMatrix(Du), Cp, Dp)
+                              sp.ImmutableMatrix(Cz), sp.ImmutableMatrix(Du), Cp, Dp,
+                              sp.ImmutableMatrix(G1))
 
 
 class _Kinematics:

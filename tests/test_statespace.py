@@ -322,3 +322,29 @@ def test_frf_of_a_model_without_states():
               Force("f_ground", elements=["s1"], on="ground"))
     H = build(model).frf([0.0, 5.0])
     np.testing.assert_allclose(H[0, 0], 2.0 * 3.0 / (2.0 + 3.0), rtol=1e-12)   # [closed]
+
+
+def test_state_shift_g1_is_exposed_and_matches_the_output_maps():
+    # m q'' = -k (q - u) - c (q' - u') - (force of the damper); the dashpot on the input
+    # puts (c/m) u' into q'', so the velocity state is q' - (c/m) u [hand derivation]; the
+    # damper node's dashpot c_hd is on the input too, so its state is node - u
+    from symrail.components import Dashpot, HydraulicDamper, Input, Mass, Spring
+    from symrail.outputs import Displacement, Velocity
+    m = Model("shifted")
+    m.add(Input("zb"), Mass("body", m=1000.0), Spring("k", a="body", b="zb", k=4e4),
+          Dashpot("dp", a="body", b="zb", c=2e3),
+          HydraulicDamper("hd", a="body", b="zb", c=1e3, kb=1e6),
+          Displacement("x_body", at="body"), Velocity("v_body", at="body"),
+          Displacement("x_node", at="hd.node"))
+    ss = state_space(m.derive())
+    assert ss.states == ("body", "body_dot", "hd.node")
+    c_dp, m_body = sp.Symbol("c_dp", positive=True), sp.Symbol("m_body", positive=True)
+    got = {str(s): v for s, v in zip(ss.states, ss.G1)}
+    assert got["body"] == 0 and got["hd.node"] == 1
+    assert sp.simplify(got["body_dot"].subs({sym: sp.Symbol(sym.name, positive=True)
+                                             for sym in got["body_dot"].free_symbols})
+                       - c_dp / m_body) == 0
+    # physical = z + G1 u: each output that reads one state directly has D = that G1 entry
+    for row, state in enumerate(("body", "body_dot", "hd.node")):
+        assert list(ss.C.row(row)) == [1 if s == state else 0 for s in ss.states]
+        assert sp.simplify(ss.D[row, 0] - ss.G1[ss.states.index(state), 0]) == 0
