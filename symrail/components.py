@@ -23,7 +23,7 @@ from .conventions import GROUND
 from .modaltable import ModalTable
 from .params import Parameter, as_parameter, check_value
 
-__all__ = ["Component", "Element", "Mass", "Spring", "Dashpot", "KelvinVoigt",
+__all__ = ["Component", "Element", "Mass", "Node", "Spring", "Dashpot", "KelvinVoigt",
            "HydraulicDamper", "CoilSpring", "ModalBody", "Input", "GROUND"]
 
 _HALF = sp.Rational(1, 2)
@@ -137,6 +137,29 @@ class Mass(Component):
 
     def energies(self, z, v):
         return _HALF * self.sym("m") * v["z"] ** 2, sp.S.Zero, sp.S.Zero
+
+
+@dataclass(frozen=True)
+class Node(Mass):
+    """A massless connection point whose vertical displacement is a dof named after it.
+
+    Join elements through it, e.g. two springs in series: ``Spring("k1", a="n", b="u")``
+    and ``Spring("k2", a="body", b="n")`` with ``Node("n")``.  A node held only by
+    stiffness is condensed exactly; one with damping gets a first-order state (see
+    :mod:`symrail.statespace`).  It has no parameters and no energy of its own.
+    """
+
+    def __post_init__(self):
+        Component.__post_init__(self)
+        if self.m is not None:
+            raise TypeError(f"Node {self.name!r} is massless; use Mass({self.name!r}, "
+                            f"m={self.m!r}) for a mass")
+
+    def parameters(self):
+        return {}
+
+    def energies(self, z, v):
+        return sp.S.Zero, sp.S.Zero, sp.S.Zero
 
 
 @dataclass(frozen=True)

@@ -168,7 +168,7 @@ class Model:
                 used.add(t)
         for c in self.components:
             if isinstance(c, (Input, Mass)) and c.name not in used:
-                kind = "input" if isinstance(c, Input) else "Mass"
+                kind = "input" if isinstance(c, Input) else type(c).__name__
                 raise ModelError(f"{kind} {c.name!r} of model {self.name!r} is not connected to "
                                  f"anything: no element has it as terminal a or b")
             if isinstance(c, ModalBody):

@@ -224,3 +224,26 @@ def test_surge_helpers_validate_inputs():
                       (lambda: surge_mass_for(5.5e5, 0.0), "f_hz")):
         with pytest.raises(ValueError, match=arg):
             call()
+
+
+def test_node_joins_elements_in_series():
+    # closed forms: springs in series k1 k2 / (k1 + k2); a spring in series with a dashpot
+    # (a Maxwell element) s c k / (k + s c)
+    from symrail.components import Node
+    s_ = s
+    k1, k2, cd = sp.symbols("k_k1 k_k2 c_d", positive=True)
+    K = dynamic_stiffness([Node("n"), Spring("k1", a="n", b="u", k=1e5),
+                           Spring("k2", a="top", b="n", k=3e5)], "top", "u")
+    assert sp.simplify(K[0, 0].subs({x: sp.Symbol(x.name, positive=True)
+                                     for x in K[0, 0].free_symbols if x != s_})
+                       - k1 * k2 / (k1 + k2)) == 0
+    K = dynamic_stiffness([Node("n"), Spring("k1", a="top", b="n", k=1e5),
+                           Dashpot("d", a="n", b="u", c=2e3)], "top", "u")
+    sub = {x: sp.Symbol(x.name, positive=True) for x in K[0, 0].free_symbols if x != s_}
+    assert sp.simplify(K[0, 0].subs(sub) - s_ * cd * k1 / (k1 + s_ * cd)) == 0
+    with pytest.raises(TypeError, match="massless"):
+        Node("n", m=1.0)
+    model = Model("loose_node")
+    model.add(Input("u"), Mass("body", m=1.0), Spring("k", a="body", b="u", k=1.0), Node("n"))
+    with pytest.raises(ModelError, match="Node 'n' .* not connected"):
+        model.validate()
