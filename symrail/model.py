@@ -112,9 +112,9 @@ class Model:
         for c in self.components:
             if isinstance(c, (Input, Mass)):
                 names.append(c.name)
-            if isinstance(c, ModalBody):
-                names += [f"{c.name}.{p}" for p in c.points()]
-            if not isinstance(c, Mass):
+            if isinstance(c, ModalBody):     # its points; its modal coordinates are not
+                names += [f"{c.name}.{p}" for p in c.points()]   # places (no unit of length)
+            elif not isinstance(c, Mass):
                 names += [c.dof_name(d) for d in c.dofs()]
         return names
 
@@ -162,6 +162,7 @@ class Model:
             for arg in ("a", "b"):
                 t = getattr(e, arg)
                 if t not in valid:
+                    self._no_such_point(e, arg, t)
                     raise ModelError(
                         f"{type(e).__name__} {e.name!r}: {arg}={t!r} is not a terminal of model "
                         f"{self.name!r}; expected one of {_listing(valid)}")
@@ -177,6 +178,18 @@ class Model:
         for o in self.outputs:
             self._check_output(o, valid, {e.name: e for e in elements})
         return self
+
+    def _no_such_point(self, item, arg, terminal):
+        """Raise a ModelError naming the body's points when ``terminal`` is ``<body>.<x>``."""
+        head, dot, tail = terminal.partition(".")
+        bodies = {c.name: c for c in self.components if isinstance(c, ModalBody)}
+        if dot and head in bodies:
+            body = bodies[head]
+            what = ("a modal coordinate, not a point" if tail in body.table.names
+                    else "not a point")
+            raise ModelError(f"{type(item).__name__} {item.name!r}: {arg}={terminal!r}: "
+                             f"{tail!r} is {what} of ModalBody {head!r}; its points are "
+                             f"{_listing(body.points())}")
 
     def _check_symbols(self, params):
         """Dofs, inputs and parameters must stay distinct sympy symbols ('.' becomes '_')."""
@@ -250,6 +263,7 @@ class Model:
                 raise ModelError(f"{type(o).__name__} output {o.name!r}: at='ground' is fixed, "
                                  f"its motion is identically zero; expected a moving terminal")
             if o.at not in valid:
+                self._no_such_point(o, "at", o.at)
                 raise ModelError(f"{type(o).__name__} output {o.name!r}: at={o.at!r} is not a "
                                  f"terminal of model {self.name!r}; expected one of "
                                  f"{_listing(valid)}")

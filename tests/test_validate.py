@@ -61,7 +61,18 @@ def test_unknown_body_point():
     model.add(ModalBody("body", table=_body_table()), Input("u"),
               Spring("s1", a="body.p_front", b="u", k=1e4),
               Spring("s2", a="body.p_nose", b="u", k=1e4))
-    _fails(model, "Spring 's2'", "a='body.p_nose'", "'body.p_front'")
+    _fails(model, "Spring 's2'", "a='body.p_nose'", "not a point of ModalBody 'body'",
+           "'p_front', 'p_rear', 'p_centre'")
+
+
+def test_modal_coordinate_is_not_a_terminal():
+    # an element on a modal coordinate would be N/m acting on a rotation or a modal amplitude
+    name = _body_table().names[0]
+    model = Model("body_on_a_mode")
+    model.add(ModalBody("body", table=_body_table()), Input("u"),
+              Spring("s1", a="body.p_front", b="u", k=1e4),
+              Spring("s2", a=f"body.{name}", b="u", k=1e4))
+    _fails(model, "Spring 's2'", f"a='body.{name}'", "a modal coordinate, not a point")
 
 
 def test_unknown_internal_dof_terminal():
