@@ -29,7 +29,11 @@ s = sp.Symbol("s")
 """The Laplace variable."""
 
 MAX_SYMBOLIC_DOFS = 8
-"""Largest model for which :func:`transfer_function` works symbolically."""
+"""Largest model :func:`transfer_function` attempts symbolically.  Its cost is in the
+simplification of the rational result and grows fast with the number of dofs *and* of
+distinct parameters: a 5-dof chain takes seconds, but a 6-dof model with a 3-mode
+ModalBody and three kinds of element was seen to run for minutes.  For anything beyond a
+few dofs use the numeric path (``symrail.codegen.build(model).frf``)."""
 
 
 def _ratio(expr):
@@ -93,6 +97,8 @@ def blocked_transfer_stiffness(components, a: str = "a", b: str = "b") -> sp.Exp
 
 def transfer_function(system, input: str, output: str) -> sp.Expr:
     """Symbolic transfer function ``output(s) / input(s)`` of a small model.
+
+    Refused beyond :data:`MAX_SYMBOLIC_DOFS` dofs; see there for the cost below it.
 
     Parameters
     ----------
