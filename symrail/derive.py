@@ -188,8 +188,39 @@ class SecondOrderSystem:
         return lhs
 
     def latex(self) -> str:
-        """The equations of motion in LaTeX (one row per dof)."""
-        rows = [sp.latex(e) + " &= 0" for e in self.equations()]
+        """The equations of motion in LaTeX, one row per dof:
+        ``M q'' + C q' + K q = -(Mu u'' + Cu u' + Ku u)``.
+
+        Dofs print as :math:`z_{\\mathrm{name}}`, inputs as :math:`u_{\\mathrm{name}}` (dots
+        and underscores kept), parameters as ``k_{\\mathrm{spring}}`` for ``k_spring``.
+        """
+        def text(name):
+            return r"\mathrm{" + name.replace("_", r"\_") + "}"
+
+        names, q, u = {}, [], []
+        for coords, letter, out in ((self.dofs, "z", q), (self.inputs, "u", u)):
+            for i, name in enumerate(coords):
+                level = []
+                for k, accent in enumerate(("{}", r"\dot{{{}}}", r"\ddot{{{}}}")):
+                    sym = sp.Symbol(f"zzz{letter}{i:06d}_{k}")   # sorts after parameters
+                    names[sym] = accent.format(letter) + "_{" + text(name) + "}"
+                    level.append(sym)
+                out.append(level)
+        for p in self.parameters.values():
+            head, sep, rest = p.name.partition("_")
+            names[p.symbol] = (f"{head}_{{{text(rest)}}}" if sep and head and rest
+                               else (p.name if len(p.name) == 1 else text(p.name)))
+        rows = []
+        for i in range(len(self.dofs)):
+            lhs = sp.Add(*[c * x for j in range(len(self.dofs))
+                           for c, x in ((self.M[i, j], q[j][2]), (self.C[i, j], q[j][1]),
+                                        (self.K[i, j], q[j][0]))])
+            rhs = -sp.Add(*[c * x for j in range(len(self.inputs))
+                            for c, x in ((self.Mu[i, j], u[j][2]), (self.Cu[i, j], u[j][1]),
+                                         (self.Ku[i, j], u[j][0]))])
+            rows.append(sp.latex(lhs, symbol_names=names) + " &= "
+                        + sp.latex(sp.collect(sp.expand(rhs), [x for lv in u for x in lv]),
+                                   symbol_names=names))
         return "\\begin{aligned}" + " \\\\ ".join(rows) + "\\end{aligned}"
 
     def _repr_latex_(self):

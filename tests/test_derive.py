@@ -189,12 +189,15 @@ def test_equations_latex_and_repr(suspension_system):
     assert sp.expand(eqs[0] - ref) == 0
     text = system.latex()
     assert text.startswith("\\begin{aligned}") and text.endswith("\\end{aligned}")
-    assert "&= 0" in text
+    # the same Newton equation, dofs on the left and the input forcing on the right
+    assert text == ("\\begin{aligned}c \\dot{z}_{\\mathrm{m1}} + k z_{\\mathrm{m1}} + m "
+                    "\\ddot{z}_{\\mathrm{m1}} &= c \\dot{u}_{\\mathrm{u}} + k u_{\\mathrm{u}}"
+                    "\\end{aligned}")
     rep = system._repr_latex_()
     assert isinstance(rep, str) and rep.startswith("$$") and rep.endswith("$$")
     # the suspension: one equation (one LaTeX row) per dof
     assert suspension_system.equations().shape == (len(suspension_system.dofs), 1)
-    assert suspension_system.latex().count("&= 0") == len(suspension_system.dofs)
+    assert suspension_system.latex().count("&= ") == len(suspension_system.dofs)
 
 
 def test_values_checks(suspension_system):
