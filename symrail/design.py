@@ -269,11 +269,8 @@ def optimize(module, bounds, f_hz, speed, spectrum, pivot_pitch, surge=False,
     for j, p in enumerate(module.OUTPUTS):
         table[f"low_rms_{p}"] = g_low[:, j]
         table[f"high_rms_{p}"] = g_high[:, j]
-    at_bound = {}
-    for n, v in optimum.items():
-        lo, hi = b[n]
-        if abs(v / lo - 1.0) < 1e-3 or abs(v / hi - 1.0) < 1e-3:
-            at_bound[n] = "lower" if abs(v / lo - 1.0) < 1e-3 else "upper"
+    at_bound = {n: side for n, v in optimum.items()
+                for side, edge in zip(("lower", "upper"), b[n]) if abs(v / edge - 1.0) < 1e-3}
     return DesignResult(index, optimum, nominal, i_opt, i_nom, 1.0 - i_opt / i_nom, axes,
                         g_idx.reshape(mesh[0].shape), table, tuple(module.OUTPUTS), local,
                         dict(b), at_bound)

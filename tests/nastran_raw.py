@@ -17,14 +17,8 @@ import numpy as np
 
 def records(path):
     """The payloads of the Fortran records of ``path``."""
-    data = Path(path).read_bytes()
-    i = 0
-    while i < len(data):
-        (n,) = struct.unpack("<i", data[i:i + 4])
-        (end,) = struct.unpack("<i", data[i + 4 + n:i + 8 + n])
-        assert end == n, f"record at byte {i}: length {n} then {end}"
-        yield data[i + 4:i + 4 + n]
-        i += 8 + n
+    for _, payload in _with_offsets(Path(path).read_bytes()):
+        yield payload
 
 
 def eigenvectors(path):
@@ -64,6 +58,8 @@ def _with_offsets(data):
     i = 0
     while i < len(data):
         (n,) = struct.unpack("<i", data[i:i + 4])
+        (end,) = struct.unpack("<i", data[i + 4 + n:i + 8 + n])
+        assert end == n, f"record at byte {i}: length {n} then {end}"
         yield i + 4, data[i + 4:i + 4 + n]
         i += 8 + n
 
