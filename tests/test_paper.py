@@ -121,6 +121,32 @@ def test_surge_27_hz_no_change_below_20_and_amplifies_22_28(vehicle, f):
     assert np.all(amp > 1.4)          # +40 % band power with kb x 2, 5-12x with kb x 0.25
 
 
+def test_surge_change_below_20_hz_is_the_suspensions_own(vehicle, f):
+    # Why "within 1 % below 20 Hz" cannot hold (issue 4): above the rigid modes the carbody
+    # is driven through the suspension's dynamic stiffness, so retuning the surge scales the
+    # floor PSD by |K_27(f) / K_38(f)|^2, where K is the per-bogie blocked stiffness written
+    # here in closed form from the paper's Fig. 1 (2 dampers s c kb / (kb + s c), 4 coil
+    # springs k1^2 / (2 k1 + ms s^2), k1 = ks + s cs). That factor depends on no carbody.
+    ms27 = REF["sweeps"]["ms_27Hz"]
+    s = 2j * np.pi * f
+    k1 = SUSP["ks"] + s * SUSP["cs"]
+    e = np.exp(-2j * np.pi * f * D / V)
+    for kbf in (0.25, 0.5, 1.0, 2.0):
+        kb = SUSP["kb"] * kbf
+
+        def K(ms):
+            return 2 * s * SUSP["c"] * kb / (kb + s * SUSP["c"]) + 4 * k1 ** 2 / (2 * k1 + ms * s ** 2)
+
+        closed = np.abs(K(ms27) / K(SUSP["ms"])) ** 2
+        at20 = np.argmin(np.abs(f - 20.0))
+        assert closed[at20] - 1.0 > 0.07             # the suspension alone: >= 7 % at 20 Hz
+        Hn, Ht = vehicle.frf(f, kb=kb), vehicle.frf(f, kb=kb, ms=ms27)
+        ratio = np.abs((Ht[:, 0] + Ht[:, 1] * e) / (Hn[:, 0] + Hn[:, 1] * e)) ** 2
+        band_ = (f >= 3.0) & (f <= 20.0)
+        # the 20-dof vehicle follows the closed form at every floor point within 0.02
+        assert np.max(np.abs(ratio[:, band_] - closed[band_])) < 0.02
+
+
 def test_soft_bushings_worst_near_27_hz_with_tuned_surge(vehicle, f):
     # paper Sec. 4: "even worse results would be achieved in case soft bushings are installed,
     # being the blue curve significantly higher than the others in the 26-28 Hz range"
