@@ -51,7 +51,8 @@ def build(carbody=None, n_dampers=None, n_springs=None, bushings: int = 1, **val
     model = Model("paper_vehicle", "in-plane carbody on front and rear secondary suspensions")
     model.add(ModalBody("carbody", table=table))
     for end in ("front", "rear"):
-        model.add(Input(f"z_{end}", description=f"{end} bogie frame vertical displacement [m]"))
+        model.add(Input(f"z_{end}", x=ref["carbody"]["points"][f"susp_{end}"],
+                        description=f"{end} bogie frame vertical displacement [m]"))
     for end in ("front", "rear"):
         model.add(*bogie_suspension(end, f"carbody.susp_{end}", f"z_{end}", params,
                                     n_d, n_s, bushings))

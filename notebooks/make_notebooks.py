@@ -271,6 +271,60 @@ plt.xlabel("c [N s/m]"); plt.ylabel("kb [N/m]"); plt.legend()'''),
 ("md", "Read this optimum with care. `kb` ends on the upper bound of the searched range (`res.at_bound`), so the range, not the design, sets it. The index counts ride comfort only: a damper this soft (c about a quarter of nominal) lets the rigid-body bounce and pitch modes near 1 Hz grow (the 0.5-2 Hz band of `res.tradeoff`), and it says nothing about suspension travel, stability or a stiffer mounting's cost. The absolute levels (Wz above 3, 'uncomfortable' on Sperling's scale, for the nominal vehicle on ERRI low at 300 km/h) depend on the carbody stand-in of the reference TOML: the paper's FE carbody is not published, and notebook 03 shows how much a different carbody changes the floor response."),
 ], NB / "04_comfort_and_design.ipynb")
 
+nb([
+("md", "# 05 — Beyond the paper: bogie frames and primary suspension\n\nThe paper lets the bogie frames follow the track. `models/bogie_vehicle.py` makes each bogie frame a rigid beam (bounce and pitch, `symrail.components.RigidBeam`) on one primary spring-dashpot per wheelset; the four wheelsets follow the track, each delayed by its distance behind the leading one. The bogie values (`models/bogie-vehicle.toml`) are a documented stand-in from a published high-speed vehicle table, not the paper's."),
+("code", common),
+("md", "## One bogie frame on its primary suspension\n\nThe same declare → derive path as the paper's components: a rigid beam whose point at x moves `z + x theta`, two Kelvin–Voigt elements to the wheelset inputs."),
+("code", '''from symrail.codegen import build
+from symrail.components import Input, KelvinVoigt, RigidBeam
+from symrail.model import Model
+from symrail.outputs import Acceleration
+from symrail.vehicle import load_vehicle
+bog = load_vehicle(ROOT / "models" / "bogie-vehicle.toml")
+a = bog["bogie"]["wheelbase"]
+frame = Model("bogie_frame")
+frame.add(Input("w1", x=a / 2), Input("w2", x=-a / 2),
+          RigidBeam("frame", m=bog["bogie"]["mass"], J=bog["bogie"]["pitch_inertia"],
+                    points_x={"w1": a / 2, "w2": -a / 2, "centre": 0.0}),
+          KelvinVoigt("p1", a="frame.w1", b="w1", k=bog["primary"]["kp"], c=bog["primary"]["cp"]),
+          KelvinVoigt("p2", a="frame.w2", b="w2", k=bog["primary"]["kp"], c=bog["primary"]["cp"]),
+          Acceleration("a_centre", at="frame.centre"))
+display(frame.derive())
+m = build(frame).mck()
+print("bogie modes, carbody held [Hz]:",
+      np.sort(np.sqrt(np.linalg.eigvals(np.linalg.solve(m["M"], m["K"])).real)) / (2 * np.pi))'''),
+("md", "## The whole vehicle: 24 dofs, four wheelset inputs with their positions"),
+("code", '''from symrail.loader import import_generated
+from symrail.response import track_psd, band_rms, input_delays
+from symrail.track import temporal_psd
+ref = load_vehicle(ROOT / "models" / "reference-vehicle.toml")
+paper = import_generated("paper_vehicle", ROOT / "generated")
+bogies = import_generated("bogie_vehicle", ROOT / "generated")
+V = ref["run"]["speed_kmh"] / 3.6
+print(len(bogies.DOFS), "dofs; inputs and x [m]:", bogies.INPUT_POSITIONS)
+print("delays behind the leading wheelset [s]:", input_delays(bogies.INPUT_POSITIONS, V).round(4))'''),
+("md", "## Floor PSDs with and without bogie frames (ERRI low, 300 km/h)\n\nThe carbody response vanishes at every floor point at the wheelbase-filter frequencies (2k+1) V / (2a), where the two wheelsets of a bogie move in antiphase and only the bogie's pitch (which the secondary suspension at its centre does not feel) is excited."),
+("code", '''f = np.linspace(0.1, 30, 3000)
+Sz = temporal_psd("erri-low", f, V)
+P_paper = track_psd(paper.frf(f), f, Sz, paper.INPUT_POSITIONS, V)
+P_bogie = track_psd(bogies.frf(f), f, Sz, bogies.INPUT_POSITIONS, V)
+fig, ax = plt.subplots(1, 3, figsize=(15, 4), sharey=True)
+for j, point in enumerate(paper.OUTPUTS):
+    ax[j].semilogy(f, P_paper[j], label="bogies follow the track (paper)")
+    ax[j].semilogy(f, P_bogie[j], label="bogie frames on primary suspension")
+    ax[j].axvline(V / (2 * a), color="k", ls=":", lw=1, label=f"wheelbase filter {V / (2 * a):.2f} Hz")
+    ax[j].set_title(point); ax[j].set_xlabel("frequency [Hz]"); ax[j].grid(True, which="both", alpha=.3)
+ax[0].set_ylabel("acceleration PSD [(m/s^2)^2/Hz]"); ax[0].legend(fontsize=8)
+ax[0].set_ylim(1e-7, 1)                        # the nulls go far lower
+print("rms 0.5-30 Hz [m/s^2]   paper:", band_rms(f, P_paper, (0.5, 30)).round(3),
+      "  with bogies:", band_rms(f, P_bogie[:3], (0.5, 30)).round(3))'''),
+("md", "## Sensitivity to the primary stiffness\n\nEvery parameter may be an array, so a sweep of `kp` is one call."),
+("code", '''kp = bog["primary"]["kp"] * np.array([0.25, 1.0, 4.0])
+P = track_psd(bogies.frf(f, kp=kp), f, Sz, bogies.INPUT_POSITIONS, V)     # (3 kp, 5 outputs, n_f)
+for i, k in enumerate(kp):
+    print(f"kp = {k:.3g} N/m: floor rms 0.5-30 Hz", band_rms(f, P[i, :3], (0.5, 30)).round(3), "m/s^2")'''),
+], NB / "05_bogies_and_primary_suspension.ipynb")
+
 if CHECK:
     if STALE:
         print(f"notebooks out of step with make_notebooks.py: {', '.join(STALE)}", file=sys.stderr)

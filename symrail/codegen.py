@@ -4,6 +4,7 @@ The generated module needs numpy alone (python-control only inside ``to_ss``
 and ``to_frd``).  Its interface (a contract for other tools)::
 
     MODEL, DOFS, STATES, INPUTS, OUTPUTS        names (tuples of str)
+    INPUT_POSITIONS                             input name -> x [m] along the vehicle or None
     OUTPUT_UNITS                                output name -> SI unit (inputs: m)
     PARAMETERS  name -> default [SI];  UNITS, DESCRIPTIONS  name -> str
     mck(**params)          -> {"M", "C", "K", "Mu", "Cu", "Ku"} arrays
@@ -32,6 +33,7 @@ import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
 
 from . import __version__
+from .components import Input
 
 __all__ = ["generate_source", "write_module", "load_model", "build", "model_sources",
            "BODY_MARK"]
@@ -157,6 +159,7 @@ def generate_source(model, source: str = "", source_files=()) -> str:
               + [asm.dofs[i] for i in DD])
     N, no = len(asm.index), len(model.outputs)
     Pm = model.parameters()
+    x_in = {c.name: c.x for c in model.components if isinstance(c, Input)}
     body = [
         f'"""{model.name}: {model.description or "generated symrail model"}',
         "",
@@ -168,7 +171,8 @@ def generate_source(model, source: str = "", source_files=()) -> str:
         "",
         "Needs numpy alone (python-control for to_ss / to_frd). Interface: PARAMETERS",
         "(read-only defaults [SI]), UNITS, DESCRIPTIONS, OUTPUT_UNITS, DOFS, STATES, INPUTS,",
-        "OUTPUTS; frf(f_hz, **params) -> complex (*batch, n_outputs, n_inputs, n_f);",
+        "OUTPUTS, INPUT_POSITIONS (x [m] where each input meets the track, or None);",
+        "frf(f_hz, **params) -> complex (*batch, n_outputs, n_inputs, n_f);",
         "mck, output_maps, abcd (states named after dofs, shifted by the inputs where",
         "damping joins a dof to an input: see abcd); to_ss, to_frd (python-control).",
         '"""',
@@ -177,14 +181,17 @@ def generate_source(model, source: str = "", source_files=()) -> str:
         "import numpy as np",
         *([f"from numpy import {', '.join(funcs)}"] if funcs else []),
         "",
-        "__all__ = ['MODEL', 'DOFS', 'STATES', 'INPUTS', 'OUTPUTS', 'OUTPUT_UNITS', "
-        "'PARAMETERS', 'UNITS',",
+        "__all__ = ['MODEL', 'DOFS', 'STATES', 'INPUTS', 'INPUT_POSITIONS', 'OUTPUTS', "
+        "'OUTPUT_UNITS', 'PARAMETERS', 'UNITS',",
         "           'DESCRIPTIONS', 'mck', 'output_maps', 'abcd', 'frf', 'to_ss', 'to_frd']",
         "",
         f"MODEL = {model.name!r}",
         f"DOFS = {_tuple(asm.dofs)}",
         f"STATES = {_tuple(states)}",
         f"INPUTS = {_tuple(asm.inputs)}",
+        "INPUT_POSITIONS = {",
+        *[f"    {u!r}: {x_in[u]!r}," for u in asm.inputs],
+        "}",
         f"OUTPUTS = {_tuple(model.output_names)}",
         "OUTPUT_UNITS = {",
         *[f"    {o.name!r}: {o.unit!r}," for o in model.outputs],

@@ -24,7 +24,7 @@ from .modaltable import ModalTable
 from .params import Parameter, as_parameter, check_value
 
 __all__ = ["Component", "Element", "Mass", "Node", "Spring", "Dashpot", "KelvinVoigt",
-           "HydraulicDamper", "CoilSpring", "ModalBody", "Input", "GROUND"]
+           "HydraulicDamper", "CoilSpring", "ModalBody", "RigidBeam", "Input", "GROUND"]
 
 _HALF = sp.Rational(1, 2)
 
@@ -412,13 +412,78 @@ class ModalBody(Component):
 
 
 @dataclass(frozen=True)
+class RigidBeam(ModalBody):
+    """A rigid body in the vertical plane: bounce ``z`` [m] and pitch ``theta`` [rad].
+
+    A :class:`ModalBody` with two rigid modes, ``bounce`` (shape 1) and ``pitch``
+    (shape x, positive nose up for x > 0): the vertical displacement of point ``p`` at
+    ``x_p`` is ``z + x_p theta`` (terminal ``<name>.<p>``).  A bogie frame is one.
+
+    Parameters
+    ----------
+    m : float or Parameter
+        [kg] mass (default parameter ``m_<name>``).
+    J : float or Parameter
+        [kg m^2] pitch inertia about the point x = 0 (default parameter ``J_<name>``).
+    points : dict
+        Point name -> x [m] along the body, x = 0 at its centre of mass.
+    """
+
+    table: ModalTable = field(default=None, init=False, repr=False)
+    m: object = None
+    J: object = None
+    points_x: dict = None
+
+    def __post_init__(self):
+        Component.__post_init__(self)
+        if not isinstance(self.points_x, dict) or not self.points_x:
+            raise TypeError(f"RigidBeam {self.name!r}: points_x must be a dict point name -> "
+                            f"x [m] with at least one point, got {self.points_x!r}")
+        bad = {k: v for k, v in self.points_x.items() if isinstance(v, bool)
+               or not isinstance(v, (int, float)) or not math.isfinite(v)}
+        if bad:
+            raise TypeError(f"RigidBeam {self.name!r}: every point's x must be a finite "
+                            f"number [m], got {bad!r}")
+        xs = {str(k): float(v) for k, v in self.points_x.items()}
+        pm = as_parameter(self.m, f"m_{self.name}", "kg", f"mass of {self.name}")
+        pJ = as_parameter(self.J, f"J_{self.name}", "kg m^2",
+                          f"pitch inertia of {self.name} about its centre")
+        table = ModalTable(("bounce", "pitch"), (0.0, 0.0), (0.0, 0.0),
+                           (pm.default or 1.0, pJ.default or 1.0), tuple(xs),
+                           [[1.0, x] for x in xs.values()], f"rigid beam {self.name}")
+        object.__setattr__(self, "table", table)
+        super().__post_init__()
+        object.__setattr__(self, "_params", {"m_bounce": pm, "m_pitch": pJ})
+
+
+@dataclass(frozen=True)
 class Input(Component):
-    """A prescribed-motion terminal (e.g. a bogie frame following the track).
+    """A prescribed-motion terminal (e.g. a bogie frame or a wheelset following the track).
 
     Its displacement [m] is an input of the model, named after it.
+
+    Parameters
+    ----------
+    description : str
+        What the input is.
+    x : float, optional
+        [m] where along the vehicle the input meets the track (x positive to the front);
+        the generated module lists it in ``INPUT_POSITIONS`` and
+        :func:`symrail.response.track_response` delays each input by its distance behind
+        the leading one.
     """
 
     description: str = ""
+    x: float | None = None
+
+    def __post_init__(self):
+        super().__post_init__()
+        if self.x is not None:
+            if isinstance(self.x, bool) or not isinstance(self.x, (int, float)) \
+                    or not math.isfinite(self.x):
+                raise TypeError(f"Input {self.name!r}: x must be a finite number [m] or None, "
+                                f"got {self.x!r}")
+            object.__setattr__(self, "x", float(self.x))
 
     def energies(self, z, v):
         return sp.S.Zero, sp.S.Zero, sp.S.Zero

@@ -1,46 +1,128 @@
-"""Response of a two-bogie vehicle to one vertical track irregularity.
+"""Response of a vehicle to one vertical track irregularity met by several inputs.
 
-The front bogie sees the track input ``z(t)``; the rear bogie sees the same
-profile ``d / V`` later (eq. (1) of the paper), ``z_rear(f) = exp(-j 2 pi f
-d / V) z(f)`` (:func:`symrail.track.rear_factor`, exact, no Pade
-approximation).  An output with frequency responses ``H_front`` and
-``H_rear`` to the two inputs therefore responds to the single input ``z``
-with::
+Every input (bogie frame, or wheelset) meets the same track profile; an input at
+``x_i`` along the vehicle (x positive to the front) meets it ``tau_i = (x_lead - x_i)
+/ V`` after the leading input at ``x_lead``, so in the frequency domain
+``z_i(f) = exp(-j 2 pi f tau_i) z(f)`` (exact, no Pade approximation).  An output with
+frequency responses ``H_i`` to the inputs responds to the single track input ``z``
+(at the leading input) with::
 
-    G(f) = H_front(f) + H_rear(f) exp(-j 2 pi f d / V)
+    G(f) = sum_i H_i(f) exp(-j 2 pi f tau_i)
 
-and, for a **one-sided** temporal input PSD ``S_z(f)`` [m^2/Hz], its
-one-sided output PSD is ``S_a(f) = |G(f)|^2 S_z(f)`` (for accelerations:
-[(m/s^2)^2/Hz]).
+and, for a **one-sided** temporal input PSD ``S_z(f)`` [m^2/Hz], its one-sided output
+PSD is ``S_a(f) = |G(f)|^2 S_z(f)`` (for accelerations: [(m/s^2)^2/Hz]).
 
-Array layout (python-control's): ``H`` has shape ``(*batch, n_out, 2, n_f)``
-with the inputs ordered (front, rear), as returned by a generated module's
-``frf``; output PSDs have shape ``(*batch, n_out, n_f)``.
+The paper's vehicle (two bogies at ``x = +-d/2``) is the case of eq. (1):
+``G = H_front + H_rear exp(-j 2 pi f d / V)`` (:func:`combined_response`,
+:func:`symrail.track.rear_factor`); :func:`track_response` takes any number of inputs,
+e.g. the four wheelsets of ``generated/bogie_vehicle.py`` with its ``INPUT_POSITIONS``.
+
+Array layout (python-control's): ``H`` has shape ``(*batch, n_out, n_in, n_f)`` as
+returned by a generated module's ``frf``; output PSDs have shape ``(*batch, n_out, n_f)``.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from symrail._checks import frequencies
+from symrail._checks import frequencies, speed as _speed
 from symrail.comfort import weighted_rms
 from symrail.track import rear_factor
 
-__all__ = ["combined_response", "psd_response", "band_rms", "combined_frd"]
+__all__ = ["track_response", "track_psd", "input_delays", "combined_response",
+           "psd_response", "band_rms", "combined_frd"]
 
 
-def _frf(func, H, f):
+def _frf(func, H, f, n_in=2):
     try:
         H = np.asarray(H, dtype=complex)
     except (TypeError, ValueError):
-        raise TypeError(f"{func}: H must be a complex array (*batch, n_out, 2, n_f), "
+        raise TypeError(f"{func}: H must be a complex array (*batch, n_out, {n_in}, n_f), "
                         f"got {type(H).__name__}") from None
-    if H.ndim < 3 or H.shape[-2] != 2 or H.shape[-1] != f.size:
-        raise ValueError(f"{func}: H has shape {H.shape}, expected (*batch, n_out, 2, "
-                         f"{f.size}) (inputs front, rear; n_f = len(f_hz))")
+    if H.ndim < 3 or H.shape[-2] != n_in or H.shape[-1] != f.size:
+        what = "inputs front, rear" if n_in == 2 else f"{n_in} inputs, one per position"
+        raise ValueError(f"{func}: H has shape {H.shape}, expected (*batch, n_out, {n_in}, "
+                         f"{f.size}) ({what}; n_f = len(f_hz))")
     if not np.all(np.isfinite(H)):
         raise ValueError(f"{func}: H contains non-finite values")
     return H
+
+
+def _psd_values(func, input_psd, f):
+    s = np.asarray(input_psd, dtype=float)
+    if s.shape != f.shape:
+        raise ValueError(f"{func}: input_psd has shape {s.shape}, expected the shape "
+                         f"of f_hz {f.shape}")
+    if not np.all(np.isfinite(s)) or np.any(s < 0):
+        raise ValueError(f"{func}: input_psd must be finite and >= 0 [m^2/Hz] "
+                         f"(one-sided), got min {float(s.min())!r}, max {float(s.max())!r}")
+    return s
+
+
+def input_delays(positions, speed) -> np.ndarray:
+    """[s] delay of each input behind the leading (front-most) one, ``(x_lead - x_i) / V``.
+
+    Parameters
+    ----------
+    positions : sequence of float or dict
+        [m] x of each input along the vehicle, positive to the front, in the order of
+        the model's inputs; a dict (a generated module's ``INPUT_POSITIONS``) gives
+        its values in order.
+    speed : float
+        [m/s] train speed V, > 0.
+    """
+    v = _speed("input_delays", speed)
+    if isinstance(positions, dict):
+        missing = [k for k, x in positions.items() if x is None]
+        if missing:
+            raise ValueError(f"input_delays: inputs {missing} have no position; declare "
+                             f"them with Input(name, x=...) [m] or pass the positions")
+        positions = list(positions.values())
+    try:
+        x = np.asarray(positions, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"input_delays: positions must be numbers [m], got {positions!r}") \
+            from None
+    if x.ndim != 1 or x.size == 0 or not np.all(np.isfinite(x)):
+        raise ValueError(f"input_delays: positions must be a non-empty 1-D sequence of "
+                         f"finite x [m], got {positions!r}")
+    return (x.max() - x) / v
+
+
+def track_response(H, f_hz, positions, speed):
+    """Frequency response to the track at the leading input, every input delayed.
+
+    Parameters
+    ----------
+    H : array_like, complex
+        Shape ``(*batch, n_out, n_in, n_f)``: responses to the ``n_in`` inputs.
+    f_hz : array_like
+        [Hz] frequencies, 1-D, >= 0, ``n_f`` values.
+    positions : sequence of float or dict
+        [m] x of each input (see :func:`input_delays`), ``n_in`` values.
+    speed : float
+        [m/s] train speed V, > 0.
+
+    Returns
+    -------
+    ndarray, complex
+        ``G = sum_i H_i exp(-j 2 pi f tau_i)``, shape ``(*batch, n_out, n_f)``.
+    """
+    f = frequencies("track_response", f_hz, one_d=True)
+    tau = input_delays(positions, speed)
+    H = _frf("track_response", H, f, n_in=tau.size)
+    return np.einsum("...if,if->...f", H, np.exp(-2j * np.pi * tau[:, None] * f[None, :]))
+
+
+def track_psd(H, f_hz, input_psd, positions, speed):
+    """One-sided output PSD ``|G|^2 S_z`` of :func:`track_response` for a one-sided
+    temporal track PSD ``S_z`` [m^2/Hz] on ``f_hz`` (e.g. :func:`symrail.track.temporal_psd`).
+
+    Returns shape ``(*batch, n_out, n_f)`` (for accelerations [(m/s^2)^2/Hz]).
+    """
+    f = frequencies("track_psd", f_hz, one_d=True)
+    s = _psd_values("track_psd", input_psd, f)
+    return np.abs(track_response(H, f, positions, speed)) ** 2 * s
 
 
 def combined_response(H, f_hz, pivot_pitch, speed):
@@ -92,13 +174,7 @@ def psd_response(H, f_hz, input_psd, pivot_pitch, speed):
         shape ``(*batch, n_out, n_f)`` (for accelerations [(m/s^2)^2/Hz]).
     """
     f = frequencies("psd_response", f_hz, one_d=True)
-    s = np.asarray(input_psd, dtype=float)
-    if s.shape != f.shape:
-        raise ValueError(f"psd_response: input_psd has shape {s.shape}, expected the shape "
-                         f"of f_hz {f.shape}")
-    if not np.all(np.isfinite(s)) or np.any(s < 0):
-        raise ValueError("psd_response: input_psd must be finite and >= 0 [m^2/Hz] "
-                         f"(one-sided), got min {float(s.min())!r}, max {float(s.max())!r}")
+    s = _psd_values("psd_response", input_psd, f)
     G = combined_response(H, f, pivot_pitch, speed)
     return np.abs(G) ** 2 * s
 

@@ -1,5 +1,6 @@
 """Building blocks of the paper's vehicle: shared suspension parameters and a bogie's
-secondary suspension (n hydraulic dampers and n coil springs in parallel).
+secondary suspension (n hydraulic dampers and n coil springs in parallel); and, beyond
+the paper, a bogie frame (a rigid beam) on a primary suspension per wheelset.
 
 The reference values are read from a vehicle TOML (``models/reference-vehicle.toml``,
 the format of the paper's reference vehicle) with :func:`load_vehicle`.
@@ -10,13 +11,15 @@ from __future__ import annotations
 import tomllib
 from pathlib import Path
 
-from .components import CoilSpring, HydraulicDamper, Input
+from .components import CoilSpring, HydraulicDamper, Input, KelvinVoigt, RigidBeam
 from .conventions import GROUND
 from .model import Model
 from .outputs import Force
 from .params import Parameter
 
-__all__ = ["load_vehicle", "suspension_parameters", "bogie_suspension", "blocked_suspension"]
+__all__ = ["load_vehicle", "suspension_parameters", "bogie_suspension", "blocked_suspension",
+           "bogie_parameters", "bogie_frame", "primary_suspension", "SECONDARY_KEYS",
+           "BOGIE_KEYS"]
 
 _SUSPENSION = {
     "c": ("N s/m", "damping coefficient of every hydraulic damper"),
@@ -26,8 +29,17 @@ _SUSPENSION = {
     "ms": ("kg", "surge mass of every coil spring"),
 }
 
+_BOGIE = {
+    "m_bogie": ("kg", "mass of each bogie frame"),
+    "J_bogie": ("kg m^2", "pitch inertia of each bogie frame about its centre"),
+    "kp": ("N/m", "primary vertical stiffness per wheelset"),
+    "cp": ("N s/m", "primary vertical damping per wheelset"),
+}
 
 _COUNTS = ("n_dampers", "n_springs")
+#: names of the shared secondary-suspension and bogie parameters
+SECONDARY_KEYS = tuple(_SUSPENSION)
+BOGIE_KEYS = tuple(_BOGIE)
 
 
 def load_vehicle(path) -> dict:
@@ -40,17 +52,52 @@ def load_vehicle(path) -> dict:
             raise ValueError(f"{path}: not a valid TOML file: {err}") from None
 
 
+def _shared(func, table, values, allowed=()):
+    missing = sorted(set(table) - set(values))
+    if missing:
+        raise ValueError(f"{func}: values lacks {missing}; expected keys {sorted(table)}")
+    unknown = sorted(set(values) - set(table) - set(allowed))
+    if unknown:
+        raise ValueError(f"{func}: unknown key(s) {unknown}; expected {sorted(table)}"
+                         + (f" (and the counts {list(allowed)})" if allowed else ""))
+    return {k: Parameter(k, values[k], unit, desc) for k, (unit, desc) in table.items()}
+
+
 def suspension_parameters(values: dict) -> dict:
     """Shared parameters ``c, kb, ks, cs, ms`` with defaults from ``values`` (SI units)."""
-    missing = sorted(set(_SUSPENSION) - set(values))
-    if missing:
-        raise ValueError(f"suspension_parameters: values lacks {missing}; expected keys "
-                         f"{sorted(_SUSPENSION)}")
-    unknown = sorted(set(values) - set(_SUSPENSION) - set(_COUNTS))
-    if unknown:
-        raise ValueError(f"suspension_parameters: unknown key(s) {unknown}; expected "
-                         f"{sorted(_SUSPENSION)} (and the counts {list(_COUNTS)})")
-    return {k: Parameter(k, values[k], unit, desc) for k, (unit, desc) in _SUSPENSION.items()}
+    return _shared("suspension_parameters", _SUSPENSION, values, _COUNTS)
+
+
+def bogie_parameters(values: dict) -> dict:
+    """Shared parameters ``m_bogie, J_bogie, kp, cp`` with defaults from ``values`` (SI)."""
+    return _shared("bogie_parameters", _BOGIE, values)
+
+
+def bogie_frame(end: str, params: dict, wheelbase: float) -> RigidBeam:
+    """The bogie frame ``bogie_<end>``: a rigid beam (bounce, pitch) with points
+    ``centre`` (x = 0, where the secondary suspension acts), ``wheelset_1`` (x = +a/2,
+    the leading one) and ``wheelset_2`` (x = -a/2).
+
+    Parameters
+    ----------
+    end : str
+        ``"front"`` or ``"rear"`` (any identifier).
+    params : dict
+        From :func:`bogie_parameters`.
+    wheelbase : float
+        [m] wheelbase a, > 0.
+    """
+    from ._checks import positive
+    half = positive("bogie_frame", "wheelbase", wheelbase, "m") / 2.0
+    return RigidBeam(f"bogie_{end}", m=params["m_bogie"], J=params["J_bogie"],
+                     points_x={"centre": 0.0, "wheelset_1": half, "wheelset_2": -half})
+
+
+def primary_suspension(end: str, params: dict, wheelsets: tuple) -> list:
+    """One spring-dashpot (``kp``, ``cp``) per wheelset between ``bogie_<end>`` and the
+    wheelset inputs ``wheelsets = (leading, trailing)`` (names of :class:`Input`)."""
+    return [KelvinVoigt(f"primary_{end}_{i + 1}", a=f"bogie_{end}.wheelset_{i + 1}", b=w,
+                        k=params["kp"], c=params["cp"]) for i, w in enumerate(wheelsets)]
 
 
 def bogie_suspension(prefix: str, a: str, b: str, params: dict, n_dampers: int = 2,

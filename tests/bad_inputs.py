@@ -33,10 +33,11 @@ if str(REPO) not in sys.path:
 import numpy as np  # noqa: E402
 import sympy as sp  # noqa: E402
 
-from symrail import carbody, comfort, fe, track, vehicle, weightings  # noqa: E402
+from symrail import carbody, comfort, fe, response, track, vehicle, weightings  # noqa: E402
 from symrail.codegen import build, generate_source, load_model  # noqa: E402
 from symrail.components import (CoilSpring, Component, Dashpot,  # noqa: E402
-                                HydraulicDamper, Input, KelvinVoigt, Mass, ModalBody, Spring)
+                                HydraulicDamper, Input, KelvinVoigt, Mass, ModalBody,
+                                RigidBeam, Spring)
 from symrail.model import Model, ModelError  # noqa: E402
 from symrail.modal import read_modal_table  # noqa: E402
 from symrail.modaltable import ModalTable  # noqa: E402
@@ -440,6 +441,37 @@ CASES = [
     Case("vehicle.bogie_suspension", "n_springs as a bool",
          lambda: vehicle.bogie_suspension("f", "ground", "u", vehicle.suspension_parameters(
              _suspension_values()), n_springs=True), ValueError, ("n_springs", "True", "integer")),
+    Case("vehicle.bogie_parameters", "unknown key (typo 'Kp')",
+         lambda: vehicle.bogie_parameters({"m_bogie": 2e3, "J_bogie": 2e3, "kp": 1e6, "cp": 1e4,
+                                           "Kp": 1e6}), ValueError, ("unknown", "'Kp'", "'kp'")),
+    Case("vehicle.bogie_frame", "zero wheelbase",
+         lambda: vehicle.bogie_frame("front", vehicle.bogie_parameters(
+             {"m_bogie": 2e3, "J_bogie": 2e3, "kp": 1e6, "cp": 1e4}), 0.0), ValueError,
+         ("wheelbase", "0.0", "[m]")),
+    Case("models/bogie_vehicle.py build", "keyword typo (KP= for kp=)",
+         lambda: load_model(MODELS / "bogie_vehicle.py", KP=9e6), ValueError,
+         ("'KP'", "'kp'", "'c'")),
+    Case("components.RigidBeam", "no points",
+         lambda: RigidBeam("bogie", m=2e3, J=2e3, points_x={}), TypeError,
+         ("points_x", "{}", "dict")),
+    Case("components.RigidBeam", "a point's x given as a string",
+         lambda: RigidBeam("bogie", m=2e3, J=2e3, points_x={"w1": "1.25"}), TypeError,
+         ("'w1'", "'1.25'", "finite number [m]")),
+    Case("components.RigidBeam", "negative pitch inertia",
+         lambda: RigidBeam("bogie", m=2e3, J=-2e3, points_x={"w1": 1.25}), ValueError,
+         ("J_bogie", "-2000.0", "> 0")),
+    Case("components.Input", "position x as a string",
+         lambda: Input("u", x="8.75"), TypeError, ("'u'", "'8.75'", "[m]")),
+    Case("response.track_response", "3 positions for a 2-input H",
+         lambda: response.track_response(np.ones((1, 2, 3)), [1.0, 2.0, 3.0], [1.0, 0.0, -1.0],
+                                         80.0), ValueError, ("(1, 2, 3)", "3 inputs")),
+    Case("response.track_response", "an input without a position (INPUT_POSITIONS None)",
+         lambda: response.track_response(np.ones((1, 2, 3)), [1.0, 2.0, 3.0],
+                                         {"z_front": 8.75, "z_rear": None}, 80.0), ValueError,
+         ("['z_rear']", "x=")),
+    Case("response.track_response", "NaN position",
+         lambda: response.track_response(np.ones((1, 2, 3)), [1.0, 2.0, 3.0], [1.0, math.nan],
+                                         80.0), ValueError, ("positions", "nan", "finite")),
     Case("models/paper_vehicle.py build", "keyword typo (C= for c=)",
          lambda: load_model(MODELS / "paper_vehicle.py", C=3e4), ValueError, ("'C'", "'c'")),
     Case("models/paper_vehicle.py build", "negative damping override",

@@ -20,10 +20,12 @@ import pytest
 import scipy.linalg
 import sympy as sp
 
+from symrail.codegen import build
 from symrail.components import (CoilSpring, Dashpot, HydraulicDamper, Input, KelvinVoigt, Mass,
-                                ModalBody, Spring, surge_frequency, surge_mass_for)
+                                ModalBody, RigidBeam, Spring, surge_frequency, surge_mass_for)
 from symrail.model import Model, ModelError
 from symrail.modaltable import ModalTable
+from symrail.outputs import Displacement
 from symrail.params import Parameter
 from symrail.transfer import blocked_transfer_stiffness, dynamic_stiffness, s
 
@@ -247,3 +249,32 @@ def test_node_joins_elements_in_series():
     model.add(Input("u"), Mass("body", m=1.0), Spring("k", a="body", b="u", k=1.0), Node("n"))
     with pytest.raises(ModelError, match="Node 'n' .* not connected"):
         model.validate()
+
+
+def test_rigid_beam_matrices_equal_the_hand_written_ones():
+    # a rigid beam (bounce z, pitch theta) on springs k1 at x1 and k2 at x2 (x2 < 0):
+    # V = k1 (z + x1 theta)^2 / 2 + k2 (z + x2 theta)^2 / 2, T = m z'^2 / 2 + J theta'^2 / 2
+    m, J, k1, k2, x1, x2 = 2000.0, 1500.0, 1.0e6, 3.0e6, 2.0, -1.0
+    mass = Parameter("m_frame", m, "kg")
+    model = Model("beam")
+    model.add(Input("u1"), Input("u2"),
+              RigidBeam("frame", m=mass, J=J, points_x={"p1": x1, "p2": x2, "mid": 0.5}),
+              Spring("s1", a="frame.p1", b="u1", k=k1), Spring("s2", a="frame.p2", b="u2", k=k2),
+              Displacement("z_mid", at="frame.mid"))
+    mod = build(model)
+    assert mod.DOFS == ("frame.bounce", "frame.pitch")
+    assert set(mod.PARAMETERS) == {"m_frame", "J_frame", "k_s1", "k_s2"}
+    mats = mod.mck()
+    np.testing.assert_allclose(mats["M"], [[m, 0.0], [0.0, J]], rtol=1e-14)
+    np.testing.assert_allclose(mats["K"], [[k1 + k2, k1 * x1 + k2 * x2],
+                                           [k1 * x1 + k2 * x2, k1 * x1 ** 2 + k2 * x2 ** 2]],
+                               rtol=1e-14)
+    np.testing.assert_allclose(mats["Ku"], [[-k1, -k2], [-k1 * x1, -k2 * x2]], rtol=1e-14)
+    # static: u1 = u2 = 1 lifts the beam rigidly; the point at x = 0.5 moves 1 m
+    H0 = mod.frf([0.0])[0, :, 0]
+    assert H0.sum().real == pytest.approx(1.0, rel=1e-12)
+    # u1 alone, static: Cramer's rule on the 2x2 K above with the force (k1, k1 x1)
+    det = (k1 + k2) * (k1 * x1 ** 2 + k2 * x2 ** 2) - (k1 * x1 + k2 * x2) ** 2
+    z = k1 * (k1 * x1 ** 2 + k2 * x2 ** 2 - x1 * (k1 * x1 + k2 * x2)) / det
+    th = k1 * ((k1 + k2) * x1 - (k1 * x1 + k2 * x2)) / det
+    assert H0[0].real == pytest.approx(z + 0.5 * th, rel=1e-12)

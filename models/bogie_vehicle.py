@@ -1,0 +1,85 @@
+"""The paper's vehicle with bogie frames: beyond the paper, each bogie is a rigid beam
+(bounce, pitch) on a primary spring-dashpot per wheelset, and the wheelsets follow the
+track.
+
+::
+
+     floor_rear            floor_centre             floor_front     (outputs: accelerations,
+                                                                      also bogie_*_centre)
+   ======o========================o========================o======   carbody (8 modes)
+          |||| secondary suspension (2 dampers + 4 coil springs) ||||
+      ===o=====  bogie_rear                     bogie_front  =====o===   rigid beams
+       |     |   primary kp, cp per wheelset                 |     |
+     z_w4   z_w3                                            z_w2   z_w1  (inputs, from the front)
+   <- rear                                                  front -> (direction of travel)
+
+24 free dofs: the reference vehicle's 20 + 2 bogies x (bounce, pitch).  Inputs ``z_w1`` ..
+``z_w4`` [m], the wheelsets from the front, carry their x (``INPUT_POSITIONS`` in the
+generated module), so :func:`symrail.response.track_response` delays each one.  Shared
+parameters: ``c, kb, ks, cs, ms`` (secondary), ``m_bogie, J_bogie, kp, cp`` (bogies).
+Values: ``reference-vehicle.toml`` and ``bogie-vehicle.toml``.
+"""
+
+from pathlib import Path
+
+from symrail.components import Input, ModalBody
+from symrail.model import Model
+from symrail.modal import read_modal_table
+from symrail.outputs import Acceleration
+from symrail.vehicle import (BOGIE_KEYS, SECONDARY_KEYS, bogie_frame, bogie_parameters,
+                             bogie_suspension, load_vehicle, primary_suspension,
+                             suspension_parameters)
+
+DATA_FILES = ["reference-vehicle.toml", "bogie-vehicle.toml"]
+_HERE = Path(__file__).resolve().parent
+
+
+def build(carbody=None, n_dampers=None, n_springs=None, bushings: int = 1, **values) -> Model:
+    """The vehicle with bogie frames and primary suspension.
+
+    Parameters
+    ----------
+    carbody : ModalTable, optional
+        Carbody modes (points ``susp_front``, ``susp_rear`` and the floor points); default:
+        the reference TOML's 8-mode stand-in.
+    n_dampers, n_springs, bushings
+        Secondary suspension per bogie, as in ``models/paper_vehicle.py``.
+    **values
+        Defaults overriding the TOMLs: ``c, kb, ks, cs, ms`` and ``m_bogie, J_bogie, kp, cp``.
+    """
+    ref = load_vehicle(_HERE / DATA_FILES[0])
+    bog = load_vehicle(_HERE / DATA_FILES[1])
+    table = carbody if carbody is not None else read_modal_table(_HERE / DATA_FILES[0])
+    susp = ref["suspension"]
+    n_d = susp["n_dampers"] if n_dampers is None else n_dampers
+    n_s = susp["n_springs"] if n_springs is None else n_springs
+    unknown = sorted(set(values) - set(SECONDARY_KEYS) - set(BOGIE_KEYS))
+    if unknown:
+        raise ValueError(f"bogie_vehicle: unknown value(s) {unknown}; expected secondary "
+                         f"{list(SECONDARY_KEYS)} or bogie {list(BOGIE_KEYS)}")
+    bogie_defaults = {"m_bogie": bog["bogie"]["mass"], "J_bogie": bog["bogie"]["pitch_inertia"],
+                      **bog["primary"]}
+    secondary = suspension_parameters({**susp, **{k: v for k, v in values.items()
+                                                  if k in SECONDARY_KEYS}})
+    bogie = bogie_parameters({**bogie_defaults, **{k: v for k, v in values.items()
+                                                   if k in BOGIE_KEYS}})
+    a = bog["bogie"]["wheelbase"]
+    model = Model("bogie_vehicle", "in-plane carbody on two bogie frames with primary and "
+                                   "secondary suspensions, four wheelset inputs")
+    model.add(ModalBody("carbody", table=table))
+    wheelset = 1
+    for end in ("front", "rear"):
+        x = ref["carbody"]["points"][f"susp_{end}"]
+        names = (f"z_w{wheelset}", f"z_w{wheelset + 1}")
+        for name, xw, which in zip(names, (x + a / 2, x - a / 2), ("leading", "trailing")):
+            model.add(Input(name, x=xw, description=f"{end} bogie {which} wheelset vertical "
+                                                    f"displacement [m]"))
+        model.add(bogie_frame(end, bogie, a), *primary_suspension(end, bogie, names))
+        model.add(*bogie_suspension(end, f"carbody.susp_{end}", f"bogie_{end}.centre",
+                                    secondary, n_d, n_s, bushings))
+        wheelset += 2
+    for point in ref["carbody"]["outputs"]:
+        model.add(Acceleration(point, at=f"carbody.{point}"))
+    for end in ("front", "rear"):
+        model.add(Acceleration(f"bogie_{end}_centre", at=f"bogie_{end}.centre"))
+    return model

@@ -1,0 +1,183 @@
+"""The vehicle with bogie frames and primary suspension (models/bogie_vehicle.py), beyond
+the paper, checked three independent ways:
+
+- a hand assembly from the TOMLs' stated physics (the element energies of
+  tests/test_vehicle_by_hand.py, plus per bogie a rigid beam ``T = m z'^2/2 + J theta'^2/2``
+  whose point at x moves ``z + x theta``, and one spring-dashpot kp, cp per wheelset);
+- the wheelbase filter in closed form: the secondary suspension acts at the bogie centre,
+  so only the bogie's bounce, driven by ``kp (z_1 + z_2) + cp (z_1' + z_2')``, reaches the
+  carbody; with the trailing wheelset delayed by a/V that sum vanishes at
+  ``f = (2k + 1) V / (2 a)``;
+- the stiff-primary limit: as kp -> infinity the bogie centre follows ``(z_1 + z_2) / 2``,
+  so the floor response to the track is the paper vehicle's times ``(1 + e^{-j w a/V}) / 2``.
+
+Reference values: models/reference-vehicle.toml and models/bogie-vehicle.toml.
+"""
+
+import tomllib
+
+import numpy as np
+import pytest
+
+from conftest import MODELS, _built, _generated
+from symrail.codegen import build
+from symrail.components import Input, KelvinVoigt, RigidBeam
+from symrail.model import Model
+from symrail.outputs import Acceleration
+from symrail.response import combined_response, input_delays, track_response
+from test_vehicle_by_hand import (HAND_OUTPUTS, MODES, SUSP_DEFAULTS, _add_elements,
+                                  bogie_elements, peak_relative_error)
+
+REF = tomllib.loads((MODELS / "reference-vehicle.toml").read_text())
+BOG = tomllib.loads((MODELS / "bogie-vehicle.toml").read_text())
+D = REF["geometry"]["pivot_pitch"]                      # [m] 17.5
+A = BOG["bogie"]["wheelbase"]                           # [m] 2.5
+V = REF["run"]["speed_kmh"] / 3.6                       # [m/s]
+BOGIE_DEFAULTS = {"m_bogie": BOG["bogie"]["mass"], "J_bogie": BOG["bogie"]["pitch_inertia"],
+                  "kp": BOG["primary"]["kp"], "cp": BOG["primary"]["cp"]}
+# wheelsets from the front: (bogie, x of the wheelset relative to the bogie centre)
+WHEELSETS = {"z_w1": ("front", A / 2), "z_w2": ("front", -A / 2),
+             "z_w3": ("rear", A / 2), "z_w4": ("rear", -A / 2)}
+F = np.linspace(REF["run"]["f_min"], REF["run"]["f_max"], 60)
+RANDOM = {k: v * f for (k, v), f in zip({**SUSP_DEFAULTS, **BOGIE_DEFAULTS}.items(),
+                                        np.random.default_rng(20261213).uniform(0.4, 2.5, 9))}
+
+
+@pytest.fixture(scope="module")
+def vehicle():
+    return _generated("bogie_vehicle")
+
+
+def hand_frf(f_hz, **params):
+    """Hand FRF (*outputs, inputs, n_f*): outputs HAND_OUTPUTS then the bogie centres,
+    inputs z_w1..z_w4. Coordinates: 8 modal q, then per bogie its 6 suspension nodes,
+    z_bogie and theta_bogie."""
+    p = {**SUSP_DEFAULTS, **BOGIE_DEFAULTS, **params}
+    nq, per = len(MODES), 8
+    n, nu = nq + 2 * per, 4
+    Kf, Cf, Mf = (np.zeros((n + nu, n + nu)) for _ in range(3))
+    for i, mode in enumerate(MODES):
+        w = 2 * np.pi * mode["f"]
+        Mf[i, i] += mode["modal_mass"]
+        Cf[i, i] += 2 * mode["zeta"] * w * mode["modal_mass"]
+        Kf[i, i] += w ** 2 * mode["modal_mass"]
+
+    def unit(k):
+        v = np.zeros(n + nu)
+        v[k] = 1.0
+        return v
+
+    def point(name):
+        v = np.zeros(n + nu)
+        v[:nq] = [mode["phi"][name] for mode in MODES]
+        return v
+
+    elements, masses = bogie_elements(p)
+    internal = sorted({nd for e in elements for nd in e[2:] if nd not in ("body", "bogie")})
+    centre = {}
+    for b, end in enumerate(("front", "rear")):
+        off = nq + b * per
+        zb, th = off + 6, off + 7
+        centre[end] = unit(zb)
+
+        def node_vec(node, end=end, off=off, zb=zb):
+            if node == "body":
+                return point(f"susp_{end}")
+            return unit(zb) if node == "bogie" else unit(off + internal.index(node))
+
+        _add_elements(Kf, Cf, Mf, elements, masses, node_vec)
+        Mf[zb, zb] += p["m_bogie"]
+        Mf[th, th] += p["J_bogie"]
+        for j, (name, (e, x)) in enumerate(WHEELSETS.items()):
+            if e == end:                                   # primary kp, cp per wheelset
+                a = unit(zb) + x * unit(th) - unit(n + j)
+                Kf += p["kp"] * np.outer(a, a)
+                Cf += p["cp"] * np.outer(a, a)
+    Y = np.array([point(o)[:n] for o in HAND_OUTPUTS]
+                 + [centre[e][:n] for e in ("front", "rear")])
+    M, C, K, Cu, Ku = Mf[:n, :n], Cf[:n, :n], Kf[:n, :n], Cf[:n, n:], Kf[:n, n:]
+    out = []
+    for f in np.atleast_1d(f_hz):
+        w = 2 * np.pi * f
+        X = np.linalg.solve(K + 1j * w * C - w ** 2 * M, -(Ku + 1j * w * Cu))
+        out.append(-w ** 2 * (Y @ X))
+    return np.moveaxis(np.array(out), 0, -1)
+
+
+def test_structure_and_input_positions(vehicle):
+    # bogie-vehicle.toml: 20 + 2 x 2 = 24 dofs; states: 20 inertial dofs x 2 + 4 damper nodes
+    assert len(vehicle.DOFS) == 24 and len(vehicle.STATES) == 44
+    assert vehicle.INPUTS == tuple(WHEELSETS)
+    assert vehicle.OUTPUTS == (*HAND_OUTPUTS, "bogie_front_centre", "bogie_rear_centre")
+    expected = {"z_w1": D / 2 + A / 2, "z_w2": D / 2 - A / 2,
+                "z_w3": -D / 2 + A / 2, "z_w4": -D / 2 - A / 2}
+    assert vehicle.INPUT_POSITIONS == pytest.approx(expected, abs=1e-12)
+    for k, v in BOGIE_DEFAULTS.items():
+        assert vehicle.PARAMETERS[k] == v
+    # delays behind the leading wheelset: 0, a/V, d/V, (d + a)/V
+    np.testing.assert_allclose(input_delays(vehicle.INPUT_POSITIONS, V),
+                               [0.0, A / V, D / V, (D + A) / V], rtol=1e-12)
+
+
+@pytest.mark.parametrize("params", [{}, RANDOM], ids=["defaults", "random"])
+def test_frf_matches_hand_assembly(vehicle, params):
+    ref = hand_frf(F, **params)
+    for method in ("auto", "direct"):
+        err = peak_relative_error(vehicle.frf(F, method=method, **params), ref)
+        assert err.max() < 1e-8, f"{method}: {err.max():.2e}"
+
+
+def test_wheelbase_filter_nulls_every_output():
+    vehicle = _generated("bogie_vehicle")
+    fk = (2 * np.arange(2) + 1) * V / (2 * A)                # 16.67 and 50 Hz
+    H = vehicle.frf(fk)
+    G = track_response(H, fk, vehicle.INPUT_POSITIONS, V)
+    scale = np.abs(H).max(axis=(-2, -1))
+    assert np.all(np.abs(G).max(axis=-1) < 1e-9 * scale)
+    # away from the nulls the response is there
+    G1 = track_response(vehicle.frf(fk * 0.9), fk * 0.9, vehicle.INPUT_POSITIONS, V)
+    assert np.all(np.abs(G1).max(axis=-1) > 1e-3 * scale)
+
+
+def test_stiff_primary_tends_to_the_paper_vehicle_times_the_wheelbase_filter():
+    stiff = _built("bogie_vehicle", kp=1e11)
+    paper = _generated("paper_vehicle")
+    f = np.linspace(0.1, 30.0, 300)
+    G = track_response(stiff.frf(f), f, stiff.INPUT_POSITIONS, V)[:3]
+    # paper vehicle: its front input is the front bogie centre, a/2 behind the leading
+    # wheelset, which moves (z_1 + z_2)/2 = z (1 + e^{-j w a/V}) / 2 for the track z at z_w1
+    G0 = combined_response(paper.frf(f), f, D, V) * (1 + np.exp(-2j * np.pi * f * A / V)) / 2
+    err = np.abs(G - G0).max(axis=-1) / np.abs(G0).max(axis=-1)
+    assert np.all(err < 1e-3), err
+    # and with the TOML's primary the bogie modes make a difference (so the limit is not
+    # trivially met): more than 20 % somewhere over 0.1-30 Hz
+    Gd = track_response(_generated("bogie_vehicle").frf(f), f, stiff.INPUT_POSITIONS, V)[:3]
+    assert np.all(np.abs(Gd - G0).max(axis=-1) > 0.2 * np.abs(G0).max(axis=-1))
+
+
+def test_track_response_equals_eq1_for_the_paper_vehicle():
+    paper = _generated("paper_vehicle")
+    assert paper.INPUT_POSITIONS == {"z_front": D / 2, "z_rear": -D / 2}
+    f = np.linspace(0.0, 30.0, 301)
+    H = paper.frf(f, c=[2e4, 4e4])                       # (2 sets, 3, 2, n_f)
+    by_positions = track_response(H, f, paper.INPUT_POSITIONS, V)
+    written_here = H[..., 0, :] + H[..., 1, :] * np.exp(-2j * np.pi * f * D / V)
+    tol = 1e-13 * np.abs(written_here).max()             # rounding, near the filter's nulls
+    np.testing.assert_allclose(by_positions, written_here, rtol=0, atol=tol)
+    np.testing.assert_allclose(combined_response(H, f, D, V), written_here, rtol=0, atol=tol)
+
+
+def test_toml_bogie_frequencies():
+    # bogie-vehicle.toml comment: with the carbody held, bounce sqrt(2 kp / m) / (2 pi) =
+    # 13.7 Hz and pitch sqrt(2 kp (a/2)^2 / J) / (2 pi) = 19.6 Hz; here from a model of one
+    # bogie frame on its primary suspension
+    m = Model("bogie")
+    m.add(Input("w1", x=A / 2), Input("w2", x=-A / 2),
+          RigidBeam("frame", m=BOGIE_DEFAULTS["m_bogie"], J=BOGIE_DEFAULTS["J_bogie"],
+                    points_x={"w1": A / 2, "w2": -A / 2, "c": 0.0}),
+          *[KelvinVoigt(f"p{i}", a=f"frame.{w}", b=w, k=BOGIE_DEFAULTS["kp"],
+                        c=BOGIE_DEFAULTS["cp"]) for i, w in enumerate(("w1", "w2"))],
+          Acceleration("a_c", at="frame.c"))
+    mats = build(m).mck()
+    f = np.sort(np.sqrt(np.linalg.eigvals(np.linalg.solve(mats["M"], mats["K"])).real)) / (2 * np.pi)
+    np.testing.assert_allclose(f, [13.7, 19.6], atol=0.05)
