@@ -128,11 +128,8 @@ def _readable(system):
 
 def _vehicle_dir(args):
     """The models folder holding reference-vehicle.toml, and a usable --out folder."""
-    from .loader import models_dir
-    folder = models_dir(args.models_dir)
-    if not (folder / "reference-vehicle.toml").is_file():
-        raise FileNotFoundError(f"models folder {str(folder)!r}: no reference-vehicle.toml "
-                                f"there (pass --models-dir)")
+    from .loader import vehicle_models_dir
+    folder = vehicle_models_dir(args.models_dir)
     if Path(args.out).exists() and not Path(args.out).is_dir():
         raise ValueError(f"--out {args.out!r} exists and is not a folder")
     return folder

@@ -293,23 +293,12 @@ def write_module(text: str, path) -> Path:
 
 def load_model(path, **options):
     """Import ``models/NAME.py`` (by path) and return ``(build(**options), module)``."""
-    from .loader import models_dir
+    from .loader import find_model
     path = Path(path)
-    try:
-        folder = models_dir()
-    except FileNotFoundError:
-        folder = None
-    if (not path.is_file() and path.suffix == "" and len(path.parts) == 1 and folder
-            and (folder / f"{path}.py").is_file()):
-        path = folder / f"{path}.py"          # `symrail show damper`, from any folder
     if path.is_dir():
         raise ValueError(f"model file {str(path)!r} is a folder, not a file (models/NAME.py)")
     if not path.is_file():
-        known = sorted(p.stem for p in folder.glob("*.py") if not p.name.startswith("_")) \
-            if folder else []
-        raise FileNotFoundError(f"model file {str(path)!r} does not exist"
-                                + (f"; models in {str(folder)!r}: {', '.join(known)}"
-                                   if known else ""))
+        path = find_model(path)     # a bare name or a checkout path, from any folder
     if path.suffix != ".py":
         raise ValueError(f"model file {str(path)!r} is not a Python file (models/NAME.py with "
                          f"a build(**options) function)")

@@ -1,57 +1,129 @@
-"""Import generated modules (``generated/NAME.py``) by path, without sympy."""
+"""Find model files (``models/NAME.py``) and import generated modules
+(``generated/NAME.py``) by path, without sympy.
+
+A bare name is looked up in ``./models`` (``./generated``) first, then in the folder of
+the same name in the symrail checkout the package runs from, so a user's own folder of
+models does not hide the reference vehicle's.
+"""
 
 from __future__ import annotations
 
+import difflib
 import importlib.util
 import sys
 from pathlib import Path
 
-__all__ = ["generated_dir", "import_generated", "models_dir"]
+__all__ = ["checkout", "generated_dir", "import_generated", "models_dir", "find_model",
+           "find_generated", "vehicle_models_dir"]
+
+VEHICLE_TOML = "reference-vehicle.toml"
+
+
+def checkout() -> Path | None:
+    """The source checkout symrail runs from (an editable install), or None (a wheel)."""
+    root = Path(__file__).resolve().parent.parent
+    if (root / "pyproject.toml").is_file() and (root / "models").is_dir():
+        return root
+    return None
+
+
+def _folders(kind: str, directory=None) -> list:
+    """Where ``kind`` ("models" or "generated") files are looked up, in order."""
+    if directory is not None:
+        return [Path(directory)]
+    out = [Path.cwd() / kind]
+    root = checkout()
+    if root is not None and (root / kind).resolve() != out[0].resolve():
+        out.append(root / kind)
+    return out
 
 
 def generated_dir(directory=None) -> Path:
     """The folder of generated modules: ``directory``, else ``./generated``, else the
-    ``generated/`` folder beside the symrail package (a source checkout)."""
-    if directory is not None:
-        return Path(directory)
-    here = Path.cwd() / "generated"
-    if here.is_dir():
-        return here
-    return Path(__file__).resolve().parent.parent / "generated"
+    ``generated/`` folder of the checkout."""
+    folders = _folders("generated", directory)
+    return next((p for p in folders if p.is_dir()), folders[-1])
 
 
 def models_dir(directory=None) -> Path:
-    """The folder of model files: ``directory``, else ``./models``, else the ``models/``
-    folder beside the symrail package (a source checkout), so that the command line works
-    from any folder.
+    """The folder of model files: ``directory``, else ``./models``, else the checkout's
+    ``models/``, so that the command line works from any folder.
 
     Raises
     ------
     FileNotFoundError
         When ``directory`` is not given and neither folder exists.
     """
+    folders = _folders("models", directory)
+    found = next((p for p in folders if p.is_dir()), None)
     if directory is not None:
         return Path(directory)
-    here = Path.cwd() / "models"
-    if here.is_dir():
-        return here
-    checkout = Path(__file__).resolve().parent.parent     # a source checkout, not site-packages
-    if (checkout / "models").is_dir() and (checkout / "pyproject.toml").is_file():
-        return checkout / "models"
-    raise FileNotFoundError(f"no models/ folder in {str(Path.cwd())!r} and none beside the "
-                            f"symrail package; run from a symrail checkout or pass "
-                            f"--models-dir")
+    if found is None:
+        raise FileNotFoundError(f"no models/ folder in {str(Path.cwd())!r} and none beside the "
+                                f"symrail package; run from a symrail checkout or pass "
+                                f"--models-dir")
+    return found
+
+
+def vehicle_models_dir(directory=None) -> Path:
+    """The models folder holding ``reference-vehicle.toml``: ``directory``, else the first
+    of ``./models`` and the checkout's ``models/`` that has it."""
+    folders = _folders("models", directory)
+    for folder in folders:
+        if (folder / VEHICLE_TOML).is_file():
+            return folder
+    where = " or ".join(repr(str(p)) for p in folders)
+    raise FileNotFoundError(f"no {VEHICLE_TOML} in {where} (pass --models-dir, the folder "
+                            f"holding it)")
+
+
+def _find(kind: str, name, directory=None) -> Path:
+    text = str(name)
+    path = Path(text)
+    folders = _folders(kind, directory)
+    if path.suffix or len(path.parts) > 1:                  # a path, not a bare name
+        if path.is_file():
+            return path
+        root = checkout()
+        if directory is None and not path.is_absolute() and root is not None \
+                and (root / path).is_file():
+            return root / path                              # "models/x.py" of the checkout
+        if path.suffix == ".py" and len(path.parts) == 1:
+            return _find(kind, path.stem, directory)        # "paper_vehicle.py"
+    else:
+        for folder in folders:
+            if (folder / f"{text}.py").is_file():
+                return folder / f"{text}.py"
+    known = sorted({p.stem for f in folders if f.is_dir() for p in f.glob("*.py")
+                    if not p.name.startswith("_")})
+    close = difflib.get_close_matches(path.stem, known, n=1)
+    label = "model file" if kind == "models" else "generated module"
+    raise FileNotFoundError(
+        f"{label} {text!r} does not exist"
+        + (f"; did you mean {close[0]!r}?" if close else "")
+        + (f"; {kind} in {' and '.join(repr(str(f)) for f in folders if f.is_dir())}: "
+           f"{', '.join(known)}" if known else "")
+        + (f" (write it with `symrail generate {path.stem}`)" if kind == "generated" else ""))
+
+
+def find_model(name, directory=None) -> Path:
+    """The model file for ``name``: a path, or a bare name looked up in ``./models`` then
+    in the checkout's ``models/`` (or in ``directory`` alone)."""
+    return _find("models", name, directory)
+
+
+def find_generated(name, directory=None) -> Path:
+    """The generated module for ``name``: a path, or a bare name looked up in
+    ``./generated`` then in the checkout's ``generated/`` (or in ``directory`` alone)."""
+    return _find("generated", name, directory)
 
 
 def import_generated(name: str, directory=None):
-    """Import ``<directory>/<name>.py`` (cached per path, modification time and size, so
-    a regenerated file is imported afresh)."""
-    path = generated_dir(directory) / f"{name}.py"
-    if not path.is_file():
-        raise FileNotFoundError(f"generated module {str(path)!r} does not exist; run "
-                                f"`symrail generate models/{name}.py`")
+    """Import a generated module by name (see :func:`find_generated`) or path, cached per
+    path, modification time and size, so a regenerated file is imported afresh."""
+    path = find_generated(name, directory)
     stat = path.stat()   # a regenerated file (new mtime or size) is imported afresh
-    key = (f"symrail_generated_{name}_"
+    key = (f"symrail_generated_{path.stem}_"
            f"{abs(hash((str(path.resolve()), stat.st_mtime_ns, stat.st_size)))}")
     if key in sys.modules:
         return sys.modules[key]
