@@ -3,7 +3,7 @@
 # model-sha256: 8ce23747ba186a137a729d5e8703d0ff73c01d280a3c933991922d7fe0dc45be
 # sources: bogie_vehicle.py reference-vehicle.toml bogie-vehicle.toml
 # sources-sha256: 21fdd43dc81299968e8ae6ebdcba40c81d5615982d6f4fef3052a5694cd4096c
-# body-sha256: e51a127593bd1336ead5cc0c588c4a78224be5a401c9291afa7f6e704f73f37a
+# body-sha256: 9e4aa15a6f33836091d22a0747404f74baa2cc01d868181e07f6adeed8586207
 # ---- body ----
 """bogie_vehicle: in-plane carbody on two bogie frames with primary and secondary suspensions, four wheelset inputs
 
@@ -499,6 +499,14 @@ def _ss_raw(shape, *p, mck=None, full=True):
 
 
 _INF = float("inf")
+_RATIOS = frozenset(n for n, u in UNITS.items() if u == "-")   # damping ratios [-]
+
+
+def _ratio_warning(name, v):
+    import warnings
+    warnings.warn(f"{MODEL}: parameter {name!r} [-] is a ratio and got {v!r} > 1 (a damping "
+                  f"ratio of more than critical); a percentage? 2 % is 0.02", UserWarning,
+                  stacklevel=4)
 
 
 def _values(params, scalar=False):
@@ -513,6 +521,8 @@ def _values(params, scalar=False):
         if isinstance(v, (bool, np.bool_)) or (isinstance(v, np.ndarray) and v.dtype == bool):
             raise TypeError(f"{MODEL}: parameter {name!r} must be a real number, got {v!r}")
         if type(v) is float and (0.0 < v < _INF or (v == 0.0 and name in _NONNEGATIVE)):
+            if v > 1.0 and name in _RATIOS:
+                _ratio_warning(name, v)
             values.append(v)
             continue
         if v is None:
@@ -533,6 +543,8 @@ def _values(params, scalar=False):
             need = ">= 0" if name in _NONNEGATIVE else "> 0"
             raise ValueError(f"{MODEL}: parameter {name!r} [{UNITS[name]}] must be {need}, "
                              f"got {v!r}")
+        if name in _RATIOS and np.any(arr > 1.0):
+            _ratio_warning(name, v)
         if scalar and arr.ndim:
             raise ValueError(f"{MODEL}: parameter {name!r} must be a scalar here (one system), "
                              f"got an array of shape {arr.shape}; loop over the sets or use frf")
@@ -760,6 +772,9 @@ def frf(f_hz, method="auto", **params):
     entry is many decades below its peak, its pointwise relative error can be
     larger (use ``method="direct"`` for pointwise accuracy there).
     """
+    if isinstance(method, dict):
+        raise TypeError(f"{MODEL}: frf's second argument is method; parameters are keywords: "
+                        f"frf(f_hz, **{method!r}) or frf(f_hz, name=value)")
     if method not in ("auto", "residue", "direct"):
         raise ValueError(f"{MODEL}: method must be 'auto', 'residue' or 'direct', "
                          f"got {method!r}")

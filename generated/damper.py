@@ -3,7 +3,7 @@
 # model-sha256: 1c771e13d036c1e369b937e2db432f69c9db235a80180e89d27e6ef50c8d432f
 # sources: damper.py reference-vehicle.toml
 # sources-sha256: d1a77c108a24a872b8eef5aae99b501df288ee9d20561190f9abec8c411b47e5
-# body-sha256: 4ef620bb7a4968d13ac42792c52d56af8f90be8339279dc818cd90f4270cdf52
+# body-sha256: 0e30a38884732f123e96444e843f8c139af82ca5938f8ade5c3d8d4484fd2471
 # ---- body ----
 """damper: 1 hydraulic damper(s) and 0 coil spring(s) between a blocked carbody and a driven bogie
 
@@ -202,6 +202,14 @@ def _ss_raw(shape, *p, mck=None, full=True):
 
 
 _INF = float("inf")
+_RATIOS = frozenset(n for n, u in UNITS.items() if u == "-")   # damping ratios [-]
+
+
+def _ratio_warning(name, v):
+    import warnings
+    warnings.warn(f"{MODEL}: parameter {name!r} [-] is a ratio and got {v!r} > 1 (a damping "
+                  f"ratio of more than critical); a percentage? 2 % is 0.02", UserWarning,
+                  stacklevel=4)
 
 
 def _values(params, scalar=False):
@@ -216,6 +224,8 @@ def _values(params, scalar=False):
         if isinstance(v, (bool, np.bool_)) or (isinstance(v, np.ndarray) and v.dtype == bool):
             raise TypeError(f"{MODEL}: parameter {name!r} must be a real number, got {v!r}")
         if type(v) is float and (0.0 < v < _INF or (v == 0.0 and name in _NONNEGATIVE)):
+            if v > 1.0 and name in _RATIOS:
+                _ratio_warning(name, v)
             values.append(v)
             continue
         if v is None:
@@ -236,6 +246,8 @@ def _values(params, scalar=False):
             need = ">= 0" if name in _NONNEGATIVE else "> 0"
             raise ValueError(f"{MODEL}: parameter {name!r} [{UNITS[name]}] must be {need}, "
                              f"got {v!r}")
+        if name in _RATIOS and np.any(arr > 1.0):
+            _ratio_warning(name, v)
         if scalar and arr.ndim:
             raise ValueError(f"{MODEL}: parameter {name!r} must be a scalar here (one system), "
                              f"got an array of shape {arr.shape}; loop over the sets or use frf")
@@ -463,6 +475,9 @@ def frf(f_hz, method="auto", **params):
     entry is many decades below its peak, its pointwise relative error can be
     larger (use ``method="direct"`` for pointwise accuracy there).
     """
+    if isinstance(method, dict):
+        raise TypeError(f"{MODEL}: frf's second argument is method; parameters are keywords: "
+                        f"frf(f_hz, **{method!r}) or frf(f_hz, name=value)")
     if method not in ("auto", "residue", "direct"):
         raise ValueError(f"{MODEL}: method must be 'auto', 'residue' or 'direct', "
                          f"got {method!r}")

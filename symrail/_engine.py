@@ -118,6 +118,14 @@ def _ss_raw(shape, *p, mck=None, full=True):
 
 
 _INF = float("inf")
+_RATIOS = frozenset(n for n, u in UNITS.items() if u == "-")   # damping ratios [-]
+
+
+def _ratio_warning(name, v):
+    import warnings
+    warnings.warn(f"{MODEL}: parameter {name!r} [-] is a ratio and got {v!r} > 1 (a damping "
+                  f"ratio of more than critical); a percentage? 2 % is 0.02", UserWarning,
+                  stacklevel=4)
 
 
 def _values(params, scalar=False):
@@ -132,6 +140,8 @@ def _values(params, scalar=False):
         if isinstance(v, (bool, np.bool_)) or (isinstance(v, np.ndarray) and v.dtype == bool):
             raise TypeError(f"{MODEL}: parameter {name!r} must be a real number, got {v!r}")
         if type(v) is float and (0.0 < v < _INF or (v == 0.0 and name in _NONNEGATIVE)):
+            if v > 1.0 and name in _RATIOS:
+                _ratio_warning(name, v)
             values.append(v)
             continue
         if v is None:
@@ -152,6 +162,8 @@ def _values(params, scalar=False):
             need = ">= 0" if name in _NONNEGATIVE else "> 0"
             raise ValueError(f"{MODEL}: parameter {name!r} [{UNITS[name]}] must be {need}, "
                              f"got {v!r}")
+        if name in _RATIOS and np.any(arr > 1.0):
+            _ratio_warning(name, v)
         if scalar and arr.ndim:
             raise ValueError(f"{MODEL}: parameter {name!r} must be a scalar here (one system), "
                              f"got an array of shape {arr.shape}; loop over the sets or use frf")
@@ -379,6 +391,9 @@ def frf(f_hz, method="auto", **params):
     entry is many decades below its peak, its pointwise relative error can be
     larger (use ``method="direct"`` for pointwise accuracy there).
     """
+    if isinstance(method, dict):
+        raise TypeError(f"{MODEL}: frf's second argument is method; parameters are keywords: "
+                        f"frf(f_hz, **{method!r}) or frf(f_hz, name=value)")
     if method not in ("auto", "residue", "direct"):
         raise ValueError(f"{MODEL}: method must be 'auto', 'residue' or 'direct', "
                          f"got {method!r}")

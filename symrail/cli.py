@@ -167,6 +167,38 @@ def _n_freq(text):
     return n
 
 
+def _grid(text):
+    try:
+        n = int(text)
+    except ValueError:
+        n = None
+    if n is None or n < 3:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 3 (grid points per "
+                                         f"parameter), got {text!r}")
+    return n
+
+
+def _factor(text):
+    try:
+        v = float(text)
+    except ValueError:
+        v = None
+    if v is None or not (0 < v < float("inf")):
+        raise argparse.ArgumentTypeError(f"expected a factor > 0 of the nominal value, "
+                                         f"got {text!r}")
+    return v
+
+
+def _speed_kmh(text):
+    try:
+        v = float(text)
+    except ValueError:
+        v = None
+    if v is None or not (0 < v <= 600):
+        raise argparse.ArgumentTypeError(f"expected a speed in km/h, 0 < V <= 600, got {text!r}")
+    return v
+
+
 INDEX_CHOICES = ("Wb_rms", "Wb_p95", "Wz")
 """The names of symrail.design.INDICES (kept here so the parser does not import scipy;
 tests/test_cli.py checks that the two agree)."""
@@ -210,6 +242,17 @@ def _parser():
     o.add_argument("--index", default="Wb_rms", choices=INDEX_CHOICES,
                    help="comfort index, worst over the floor points (default Wb_rms)")
     o.add_argument("--surge", action="store_true", help="also tune the coil-spring surge mass")
+    o.add_argument("--grid", type=_grid, default=None,
+                   help="grid points per searched parameter, >= 3 (default 9; 7 with --surge)")
+    o.add_argument("--c-range", type=_factor, nargs=2, metavar=("LO", "HI"),
+                   default=(0.1, 4.0), help="c search range, factors of nominal (default 0.1 4)")
+    o.add_argument("--kb-range", type=_factor, nargs=2, metavar=("LO", "HI"),
+                   default=(0.1, 10.0),
+                   help="kb search range, factors of nominal (default 0.1 10)")
+    o.add_argument("--speed-kmh", type=_speed_kmh, default=None,
+                   help="train speed [km/h] (default: the TOML's [run] speed_kmh)")
+    o.add_argument("--track", default=None,
+                   help="track spectrum name, e.g. erri-high, fra-4 (default: the TOML's)")
     o.add_argument("--models-dir", default=None,
                    help="folder with reference-vehicle.toml, generated/ beside it (default: "
                         "./models, else the checkout's)")

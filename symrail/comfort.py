@@ -18,8 +18,9 @@ The weightings themselves live in :mod:`symrail.weightings`
 (:func:`weighting`, :func:`weighting_tf` are re-exported here).
 
 Integration over a band ``(lo, hi)`` [Hz]: the band is clipped to the grid
-``[f_hz[0], f_hz[-1]]`` (the PSD counts as zero off the grid, so a band wider
-than the grid silently integrates what the grid holds), ``psd`` is linearly
+``[f_hz[0], f_hz[-1]]`` (the PSD counts as zero off the grid; a band reaching
+beyond the grid warns, naming the band actually covered, e.g. the default
+0.5-80 Hz of ISO 2631-1 on a 0.1-30 Hz grid), ``psd`` is linearly
 interpolated at the two edges, the weighting is evaluated exactly there, and
 the trapezoid rule runs over ``[lo, interior grid points, hi]``.
 """
@@ -74,8 +75,12 @@ def _spectrum(func, f_hz, psd):
     s = _real_1d(func, "psd", psd, min_size=2)
     if s.shape != f.shape:
         raise ValueError(f"{func}: psd has shape {s.shape}, expected the shape of f_hz {f.shape}")
-    if f[0] < 0 or np.any(np.diff(f) <= 0):
-        raise ValueError(f"{func}: f_hz must be >= 0 and strictly increasing [Hz], got {f!r}")
+    if f[0] < 0:
+        raise ValueError(f"{func}: f_hz must be >= 0 [Hz], got f_hz[0] = {f[0]:g}")
+    if np.any(np.diff(f) <= 0):
+        k = int(np.argmax(np.diff(f) <= 0))
+        raise ValueError(f"{func}: f_hz must be strictly increasing [Hz]: f_hz[{k}] = "
+                         f"{f[k]:g} is followed by {f[k + 1]:g}")
     if np.any(s < 0):
         raise ValueError(f"{func}: psd must be >= 0 [(m/s^2)^2/Hz] (one-sided), "
                          f"got min {float(s.min())!r}")
@@ -91,11 +96,20 @@ def _band(func, band, f):
         raise ValueError(f"{func}: band={band!r}, expected (lo, hi) [Hz] or None") from None
     if not (np.isfinite(lo) and np.isfinite(hi)) or lo < 0 or lo >= hi:
         raise ValueError(f"{func}: band={band!r}, expected finite 0 <= lo < hi [Hz]")
-    lo, hi = max(lo, float(f[0])), min(hi, float(f[-1]))
-    if lo >= hi:
+    f0, f1 = float(f[0]), float(f[-1])
+    clo, chi = max(lo, f0), min(hi, f1)
+    if clo >= chi:
         raise ValueError(f"{func}: band={band!r} does not overlap the grid "
-                         f"[{float(f[0]):g}, {float(f[-1]):g}] Hz")
-    return lo, hi
+                         f"[{f0:g}, {f1:g}] Hz")
+    if (clo - lo) + (hi - chi) > 1e-6 * (hi - lo):
+        import warnings
+        from symrail._checks import _entry
+        entry, level = _entry(func)
+        warnings.warn(f"{entry}: band {lo:g}-{hi:g} Hz reaches beyond the frequency grid "
+                      f"({f0:g}-{f1:g} Hz), so the result covers {clo:g}-{chi:g} Hz only; pass "
+                      f"band=({clo:g}, {chi:g}) to say so, or extend the grid", UserWarning,
+                      stacklevel=level)
+    return clo, chi
 
 
 def _name(func, name):

@@ -89,6 +89,9 @@ class Element(Component):
         kind = type(self).__name__
         _check_terminal(kind, self.name, "a", self.a)
         _check_terminal(kind, self.name, "b", self.b)
+        if self.a == self.b == GROUND:
+            raise ValueError(f"{kind} {self.name!r}: give its terminals, a=... and b=... "
+                             f"(both default to {GROUND!r}, which would connect nothing)")
         if self.a == self.b:
             raise ValueError(f"{kind} {self.name!r}: a and b are the same terminal {self.a!r}; "
                              f"an element needs two different terminals")

@@ -38,11 +38,12 @@ __all__ = ["INDICES", "LOW_BAND", "HIGH_BAND", "comfort_index", "DesignResult", 
            "write_csv", "figure", "optimize_cli"]
 
 INDICES = {
-    "Wb_rms": ("[m/s^2]", lambda f, s: weighted_rms(f, s, "Wb")),
+    "Wb_rms": ("[m/s^2]", lambda f, s: weighted_rms(f, s, "Wb", band=(0.5, float(f[-1])))),
     "Wb_p95": ("[m/s^2]", lambda f, s: stationary_p95(f, s, "Wb")),
     "Wz": ("[-]", lambda f, s: sperling(f, s)),
 }
-"""name -> (unit, function of (f_hz, one-sided PSD) giving one point's value)."""
+"""name -> (unit, function of (f_hz, one-sided PSD) giving one point's value); Wb rms
+over 0.5 Hz to the top of the grid (ISO 2631-1's 0.5-80 Hz cut to the model's band)."""
 
 LOW_BAND = (0.5, 2.0)     # [Hz] rigid-body (bounce, pitch) modes
 HIGH_BAND = (5.0, 30.0)   # [Hz] carbody bending and floor modes
@@ -404,7 +405,8 @@ def figure(result: DesignResult):
             ax2.annotate(f"c = {c_sel[i]:.3g}", (x[i], y[i]), fontsize=7, ha=ha,
                          textcoords="offset points", xytext=offset)
     ax2.plot(*np.transpose(best), ls="none", marker="*", color="r", mec="k", mew=0.6, ms=13,
-             zorder=5, clip_on=False, label=f"grid c nearest the optimum ({c_sel[i_best]:.3g})")
+             zorder=5, clip_on=False, label=f"grid c = {c_sel[i_best]:.3g} N s/m\n(nearest the optimum "
+             f"c = {opt['c']:.3g})")
     ax2.set_xlabel(f"Wb rms {LOW_BAND[0]}-{LOW_BAND[1]} Hz [m/s$^2$]")
     ax2.set_ylabel(f"Wb rms {HIGH_BAND[0]:g}-{HIGH_BAND[1]:g} Hz [m/s$^2$]")
     title = f"trade-off along c: Wb-weighted rms by band\n({where})"
@@ -413,7 +415,8 @@ def figure(result: DesignResult):
     ax2.set_title(title, fontsize=9)
     ax2.margins(x=0.12, y=0.08)    # room for the end-point labels inside the axes
     ax2.grid(True, alpha=0.3)
-    ax2.legend(fontsize=8, loc="center right")   # the curves fill the left and the bottom
+    ax2.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=2,
+               frameon=False)                # below the axes: the curves fill the panel
     return fig
 
 
@@ -422,9 +425,10 @@ def optimize_cli(args) -> int:
 
     Reads speed, pivot pitch, track spectrum, frequency band and nominal
     suspension from ``<models_dir>/reference-vehicle.toml`` and the model
-    from ``<models_dir>/../generated/paper_vehicle.py``.  Bounds: c in
-    [0.1, 4] x nominal, kb in [0.1, 10] x nominal, ms in [0.5, 2] x nominal
-    (log-symmetric, so the nominal ms is the middle slice of the odd search grid).
+    from ``<models_dir>/../generated/paper_vehicle.py``; ``--speed-kmh`` and ``--track``
+    override the TOML's.  Bounds: c in [0.1, 4] x nominal and kb in [0.1, 10] x nominal
+    (``--c-range``, ``--kb-range``), ms in [0.5, 2] x nominal (log-symmetric, so the
+    nominal ms is the middle slice of an odd search grid); ``--grid`` points each.
     """
     from symrail.loader import import_generated
     from symrail.plots import save
@@ -433,15 +437,27 @@ def optimize_cli(args) -> int:
     models_dir = Path(getattr(args, "models_dir", None) or "models")
     ref = load_vehicle(models_dir / "reference-vehicle.toml")
     run, susp = ref["run"], ref["suspension"]
-    speed, d = run["speed_kmh"] / 3.6, ref["geometry"]["pivot_pitch"]
-    spectrum = SPECTRUM_OF_TOML.get(run["track_psd"], run["track_psd"])
+    kmh = getattr(args, "speed_kmh", None) or run["speed_kmh"]
+    speed, d = kmh / 3.6, ref["geometry"]["pivot_pitch"]
+    spectrum = getattr(args, "track", None) or SPECTRUM_OF_TOML.get(run["track_psd"],
+                                                                    run["track_psd"])
+    from symrail.track import get_spectrum
+    spectrum = get_spectrum(spectrum).name              # an unknown name: did-you-mean
     module = import_generated("paper_vehicle", models_dir.resolve().parent / "generated")
     f = np.linspace(run["f_min"], run["f_max"], _CLI_FREQUENCIES)
-    bounds = {"c": (0.1 * susp["c"], 4.0 * susp["c"]), "kb": (0.1 * susp["kb"], 10.0 * susp["kb"])}
+    ranges = {"c": getattr(args, "c_range", None) or (0.1, 4.0),
+              "kb": getattr(args, "kb_range", None) or (0.1, 10.0)}
+    for n, (lo, hi) in ranges.items():
+        if not lo < hi:
+            raise ValueError(f"--{n}-range {lo:g} {hi:g}: expected LO < HI")
+    bounds = {n: (lo * susp[n], hi * susp[n]) for n, (lo, hi) in ranges.items()}
     if args.surge:
         bounds["ms"] = (0.5 * susp["ms"], 2.0 * susp["ms"])
+    n_grid = getattr(args, "grid", None) or (7 if args.surge else 9)
+    print(f"searching {' x '.join([str(n_grid)] * len(bounds))} grid points at "
+          f"{kmh:g} km/h on {spectrum}, then a local search")
     res = optimize(module, bounds, f, speed, spectrum, d, surge=bool(args.surge),
-                   index=args.index, n_grid=7 if args.surge else 9)
+                   index=args.index, n_grid=n_grid)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     write_csv(res, out / "optimize.csv")

@@ -78,6 +78,13 @@ class ModalTable:
             raise ValueError(f"ModalTable: frequencies must be >= 0 Hz, got {freq}")
         if np.any(zeta < 0):
             raise ValueError(f"ModalTable: damping ratios must be >= 0, got {zeta}")
+        if np.any(zeta > 1):
+            import warnings
+            from ._checks import _entry
+            entry, level = _entry("ModalTable")
+            over = {m: float(z) for m, z in zip(names, zeta) if z > 1}
+            warnings.warn(f"{entry}: damping ratio(s) {over} > 1 (more than critical); "
+                          f"percentages? 2 % is 0.02", UserWarning, stacklevel=level)
         if np.any(mass <= 0):
             raise ValueError(f"ModalTable: modal_masses must be > 0, got {mass}")
         for attr, val in (("names", names), ("points", points), ("frequencies", freq),

@@ -112,6 +112,14 @@ def psd_panel(ax, f_hz, curves, title):
     ax.legend(fontsize=7)
 
 
+def share_y(axes):
+    """Give ``axes`` one common y range (the union of theirs), so panels compare by eye."""
+    axes = list(np.ravel(axes))
+    lims = np.array([a.get_ylim() for a in axes])
+    for a in axes:
+        a.set_ylim(lims[:, 0].min(), lims[:, 1].max())
+
+
 def save(fig, path):
     """Write ``fig`` as PNG (150 dpi) to ``path``."""
     fig.savefig(path, dpi=150)

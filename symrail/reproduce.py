@@ -154,7 +154,28 @@ def write_tables(st: Studies, out: Path):
                summary)
     _write_csv(out / "comfort.csv", ["c_factor", "kb_factor", "ms_kg", "point", "index",
                                      "value"], comfort)
+    (out / "README.txt").write_text(_conditions(st), encoding="utf-8")
     return comfort
+
+
+def _conditions(st: Studies) -> str:
+    """What the CSV files hold and the run conditions behind them (written beside them)."""
+    return "\n".join([
+        "symrail reproduce: the paper's studies on the reference vehicle",
+        f"speed {st.speed:g} m/s ({st.speed * 3.6:g} km/h); track {st.spectrum} (one-sided "
+        f"temporal PSD); rear bogie input delayed by d/V",
+        f"frequencies {st.f_hz[0]:g}-{st.f_hz[-1]:g} Hz, {st.f_hz.size} points",
+        f"nominal c = {st.c:g} N s/m, kb = {st.kb:g} N/m, ms = {st.ms_nominal:g} kg; the "
+        f"factors multiply the nominal values; ms_kg = {st.ms_27:g} retunes the surge mode "
+        f"to {st.f_surge_27:.1f} Hz",
+        "",
+        "stiffness.csv  element (damper: one damper; suspension: one bogie, blocked transfer "
+        "stiffness), re and im [N/m]",
+        "psd.csv        one-sided floor acceleration PSD [(m/s^2)^2/Hz]",
+        "summary.csv    rms_m_s2: unweighted rms acceleration [m/s^2] over 0.5-30 Hz",
+        "comfort.csv    index rms and Wb_rms [m/s^2] (Wb: EN 12299), Wz [-] (Sperling), all "
+        "over 0.5-30 Hz",
+        ""])
 
 
 # --------------------------------------------------------------------------- figures
@@ -191,7 +212,8 @@ def write_figures(st: Studies, out: Path, comfort_rows):
     K = st.suspension[st.ms_nominal]
     plots.stiffness_panel(ax[0, 0], ax[1, 0], f,
                           [(f"kb x {k:g}", K[i], _style(i)) for i, k in enumerate(kbs)],
-                          "Fig. 2b: whole secondary suspension (per bogie)")
+                          "Fig. 2b: blocked transfer stiffness, whole secondary suspension "
+                          "(per bogie)")
     plots.suptitle(fig, nominal, fontsize=8)
     plots.save(fig, out / "fig2b.png")
     fig, ax = plots.figure(2, 3, figsize=(15, 7.5))
@@ -202,6 +224,7 @@ def write_figures(st: Studies, out: Path, comfort_rows):
         plots.psd_panel(ax[1, j], f, [(f"kb x {k:g}", st.psd_of(kb_factor=k)[j], _style(i))
                                       for i, k in enumerate(kbs)],
                         f"({'def'[j]}) kb sensitivity, {_LABEL[point]}")
+    plots.share_y(ax)                    # one PSD range: points and sweeps compare by eye
     plots.suptitle(fig, f"Fig. 4: floor acceleration PSD; {track}\n{nominal}", fontsize=10)
     plots.save(fig, out / "fig4.png")
     fig, ax = plots.figure(2, 1, figsize=(6, 6))
@@ -212,7 +235,8 @@ def write_figures(st: Studies, out: Path, comfort_rows):
         curves.append((f"kb x {k:g}, surge {_surge(st, st.ms_27)}", st.suspension[st.ms_27][i],
                        {**_style(i), "ls": "--"}))
     plots.stiffness_panel(ax[0, 0], ax[1, 0], f, curves,
-                          "Fig. 5: coil-spring resonance, whole suspension (per bogie)")
+                          "Fig. 5: coil-spring resonance, blocked transfer stiffness of the "
+                          "whole suspension (per bogie)")
     plots.suptitle(fig, f"surge mass {_kg(st.ms_nominal)} (solid, surge "
                         f"{_surge(st, st.ms_nominal)}) and {_kg(st.ms_27)} (dashed, surge "
                         f"{_surge(st, st.ms_27)})", fontsize=8)
@@ -222,6 +246,7 @@ def write_figures(st: Studies, out: Path, comfort_rows):
         plots.psd_panel(ax[0, j], f, [(f"kb x {k:g}", st.psd_of(kb_factor=k, ms_kg=ms)[0],
                                        _style(i)) for i, k in enumerate(kbs)],
                         f"({'ab'[j]}) surge mode {_surge(st, ms)} (ms = {_kg(ms)}): front floor")
+    plots.share_y(ax)
     plots.suptitle(fig, f"Fig. 6: effect of the coil-spring resonance; {track}", fontsize=10)
     plots.save(fig, out / "fig6.png")
     _comfort_figure(st, comfort_rows, out)

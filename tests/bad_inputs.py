@@ -211,6 +211,8 @@ CASES = [
          lambda: Mass("m1"), TypeError, ("m_m1", "None", "real number")),
     Case("components.Mass", "name that is not an identifier",
          lambda: Mass("1st mass", m=1.0), ValueError, ("'1st mass'", "identifier")),
+    Case("components.Spring", "terminals a and b forgotten",
+         lambda: Spring("k1", k=1.0), ValueError, ("'k1'", "a=... and b=...")),
     Case("components.Spring", "infinite stiffness",
          lambda: Spring("k1", a="m1", b="ground", k=INF), ValueError, ("k_k1", "inf", "finite")),
     Case("components.Spring", "stiffness given as an array",
@@ -310,6 +312,9 @@ CASES = [
     # generated modules
     Case("generated frf", "unknown parameter name (typo)",
          lambda: _frf(C=3.8e4), ValueError, ("unknown parameter", "'C'", "'c'")),
+    Case("generated frf", "parameters passed as a dict in method's place",
+         lambda: generated("paper_vehicle").frf(F, {"c": 3e4}), TypeError,
+         ("second argument is method", "keywords", "**{'c': 30000.0}")),
     Case("generated frf", "negative mounting stiffness",
          lambda: _frf(kb=-9.5e6), ValueError, ("'kb'", "-9500000.0", "> 0")),
     Case("generated frf", "zero damping",

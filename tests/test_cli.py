@@ -187,3 +187,41 @@ def test_python_api_messages_for_common_slips():
     assert symrail.track.get_spectrum("ERRI B176 low").name == "erri-low"
     public = {p.stem for p in (REPO / "symrail").glob("*.py") if not p.stem.startswith("_")}
     assert public == set(symrail._SUBMODULES)
+
+
+def test_optimize_grid_ranges_speed_and_track_options(tmp_path):
+    import csv
+    import re
+
+    import numpy as np
+
+    from conftest import _generated
+    from symrail.comfort import weighted_rms
+    from symrail.track import temporal_psd
+    r = run("optimize", "--grid", "3", "--c-range", "0.5", "2", "--kb-range", "0.5", "2",
+            "--speed-kmh", "250", "--track", "ERRI high", "--out", str(tmp_path))
+    assert r.returncode == 0, r.stderr
+    assert "3 x 3 grid points at 250 km/h on erri-high" in r.stdout
+    with open(tmp_path / "optimize.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 9
+    c = sorted({float(row["c"]) for row in rows})
+    kb = sorted({float(row["kb"]) for row in rows})
+    np.testing.assert_allclose([c[0], c[-1]], [0.5 * 3.8e4, 2 * 3.8e4], rtol=1e-9)  # Table 1
+    np.testing.assert_allclose([kb[0], kb[-1]], [0.5 * 9.5e6, 2 * 9.5e6], rtol=1e-9)
+    # the index at nominal, written here: worst floor point, Wb rms over 0.5-30 Hz of
+    # |H_f + H_r e^{-j w d/V}|^2 S_z at 250 km/h on ERRI high (d = 17.5 m, TOML)
+    V, d = 250 / 3.6, 17.5
+    f = np.linspace(0.1, 30.0, 1500)
+    H = _generated("paper_vehicle").frf(f)
+    S = np.abs(H[:, 0] + H[:, 1] * np.exp(-2j * np.pi * f * d / V)) ** 2 \
+        * temporal_psd("erri-high", f, V)
+    want = max(weighted_rms(f, s, "Wb", band=(0.5, 30.0)) for s in S)
+    got = float(re.search(r"; at nominal \(.*\): ([0-9.e+-]+) \[m/s\^2\]", r.stdout).group(1))
+    assert got == pytest.approx(want, rel=1e-3)           # printed with 4 digits
+    r = run("optimize", "--grid", "2", "--out", str(tmp_path))
+    assert r.returncode == 2 and "integer >= 3" in r.stderr
+    r = run("optimize", "--track", "erri-hihg", "--out", str(tmp_path))
+    assert r.returncode == 2 and "erri-high" in r.stderr
+    r = run("optimize", "--kb-range", "2", "1", "--out", str(tmp_path))
+    assert r.returncode == 2 and "LO < HI" in r.stderr

@@ -339,3 +339,21 @@ def test_generated_interface_is_read_only_and_listed(paper_generated):
     text = pydoc.render_doc(paper_generated, renderer=pydoc.plaintext)
     for name in ("frf", "to_ss", "abcd"):
         assert f"{name}(" in text
+
+
+def test_a_damping_ratio_above_one_warns_as_a_likely_percentage(paper_generated):
+    # the carbody's modal damping ratios have unit [-]; 2.0 (200 % of critical) is far more
+    # likely "2 %" typed as a percentage than a real carbody
+    f = np.array([1.0, 10.0])
+    with pytest.warns(UserWarning, match=r"'zeta_carbody_bending_1' \[-\].*2 % is 0.02"):
+        paper_generated.frf(f, zeta_carbody_bending_1=2.0)
+    with pytest.warns(UserWarning, match="zeta_carbody_floor_3"):
+        paper_generated.frf(f, zeta_carbody_floor_3=np.array([0.02, 3.0]))
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        paper_generated.frf(f, zeta_carbody_bending_1=1.0)       # critical: allowed, silent
+    from symrail.carbody import beam_modal_table
+    with pytest.warns(UserWarning, match="percentages"):
+        beam_modal_table(L=25.0, mass=4e4, f1=10.0, n_bending=1, damping=2.0,
+                         points={"a": 0.0})

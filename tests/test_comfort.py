@@ -166,9 +166,12 @@ def test_band_edges_interpolated_and_clipped():
     lo, hi = 2.3, 7.6
     np.testing.assert_allclose(weighted_rms(f, psd, None, band=(lo, hi)) ** 2,
                                0.05 * (hi ** 2 - lo ** 2), rtol=1e-12)
-    # a band wider than the grid integrates the grid only
-    np.testing.assert_allclose(weighted_rms(f, psd, None, band=(0.5, 80.0)) ** 2,
-                               0.05 * (10.0 ** 2 - 0.5 ** 2), rtol=1e-12)
+    # a band wider than the grid integrates the grid only, and says so
+    with pytest.warns(UserWarning, match=r"band 0.5-80 Hz reaches beyond .*covers 0.5-10 Hz"):
+        wide = weighted_rms(f, psd, None, band=(0.5, 80.0))
+    np.testing.assert_allclose(wide ** 2, 0.05 * (10.0 ** 2 - 0.5 ** 2), rtol=1e-12)
+    with pytest.warns(UserWarning, match="weighted_rms: band 0.5-80 Hz"):   # the default
+        weighted_rms(f, psd, "Wb")
     np.testing.assert_allclose(weighted_rms(f, psd, None, band=None) ** 2, 5.0, rtol=1e-12)
 
 

@@ -24,7 +24,7 @@ F = np.linspace(0.1, 30.0, 600)
 BOUNDS = {"c": (5.0e3, 8.0e4), "kb": (2.0e6, 5.0e7)}
 
 
-def _independent(module, band=(0.5, 80.0), **params):
+def _independent(module, band=(0.5, 30.0), **params):
     """Worst floor point Wb rms, and per-point band rms, from one scalar frf call."""
     H = module.frf(F, **params)
     G = H[:, 0, :] + H[:, 1, :] * np.exp(-2j * np.pi * F * PITCH / SPEED)
@@ -108,8 +108,8 @@ def test_surge_and_validation(paper_generated):
         comfort_index(paper_generated, F, SPEED, "erri-low", PITCH, index="nope")
     with pytest.raises(ValueError, match="both"):
         optimize(paper_generated, BOUNDS, F, SPEED, "erri-low", PITCH, c=1e4)
-    res = optimize(paper_generated, {**BOUNDS, "ms": (10.0, 40.0)}, F[::3], SPEED, "erri-low",
-                   PITCH, surge=True, n_grid=3, maxfev=30, index="Wz")
+    res = optimize(paper_generated, {**BOUNDS, "ms": (10.0, 40.0)}, np.linspace(0.1, 30.0, 200),
+                   SPEED, "erri-low", PITCH, surge=True, n_grid=3, maxfev=30, index="Wz")
     assert set(res.optimum) == {"c", "kb", "ms"} and res.grid_index.shape == (3, 3, 3)
     assert res.index_optimum <= res.grid_index.min()
 

@@ -204,6 +204,9 @@ def test_reproduce_writes_every_file_with_the_contract_columns(tmp_path):
     assert r.stdout.count("surge") >= 10
     for name in ("fig2a", "fig2b", "fig4", "fig5", "fig6", "comfort"):
         assert (out / f"{name}.png").stat().st_size > 10_000
+    # the run conditions travel with the tables (TOML [run]: 300 km/h, ERRI low)
+    notes = (out / "README.txt").read_text()
+    assert "300 km/h" in notes and "erri-low" in notes and "over 0.5-30 Hz" in notes
     columns = {"stiffness.csv": ["element", "c_factor", "kb_factor", "ms_kg", "f_hz", "re", "im"],
                "psd.csv": ["c_factor", "kb_factor", "ms_kg", "point", "f_hz", "psd"],
                "comfort.csv": ["c_factor", "kb_factor", "ms_kg", "point", "index", "value"]}
