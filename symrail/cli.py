@@ -110,19 +110,30 @@ def cmd_show(args):
 
 
 def _readable(system):
-    """Equations with primes for time derivatives (``x'``, ``x''``) instead of Derivative()."""
+    """Equations as text, terms in the order M q'' + C q' + K q, then the inputs' Mu u'' +
+    Cu u' + Ku u, with primes for time derivatives (``x'``, ``x''``)."""
     import sympy as sp
     names = [*system.dofs, *system.inputs]
-    x = [[sp.Symbol(n + "'" * k) for n in names] for k in range(3)]
     rows = []
     for i in range(len(system.dofs)):
         terms = []
-        for mats, k in (((system.M, system.Mu), 2), ((system.C, system.Cu), 1),
-                        ((system.K, system.Ku), 0)):
-            row = [*mats[0].row(i), *mats[1].row(i)]
-            terms += [coef * x[k][j] for j, coef in enumerate(row) if coef != 0]
-        expr = sp.Add(*terms)      # floats to 10 digits, integers stay integers
-        rows.append(expr.xreplace({f: sp.Float(f, 10) for f in expr.atoms(sp.Float)}))
+        for side in (0, 1):                            # dofs, then inputs
+            for k, mats in ((2, (system.M, system.Mu)), (1, (system.C, system.Cu)),
+                            (0, (system.K, system.Ku))):
+                row = mats[side].row(i)
+                for j, coef in enumerate(row):
+                    if coef == 0:
+                        continue
+                    coef = coef.xreplace({f: sp.Float(f, 10) for f in coef.atoms(sp.Float)})
+                    name = names[j + side * len(system.dofs)] + "'" * k
+                    negative = coef.could_extract_minus_sign()
+                    text = sp.sstr(-coef if negative else coef)
+                    if isinstance(coef, sp.Add) and not negative:
+                        text = f"({text})"
+                    terms.append(("- " if negative else "+ ")
+                                 + (name if text == "1" else f"{text}*{name}"))
+        line = " ".join(terms) or "0"
+        rows.append(line[2:] if line.startswith("+ ") else "-" + line[2:])
     return rows
 
 

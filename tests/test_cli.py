@@ -20,6 +20,8 @@ def test_show_damper_state_space_is_the_closed_form():
     assert "A = [[-kb/c]]" in r.stdout and "B = [[-kb/c]]" in r.stdout
     assert "C = [[kb]]" in r.stdout and "D = [[kb]]" in r.stdout
     assert "c*kb*s/(c*s + kb)" in r.stdout
+    # the same node equation as text, in the order C q' + K q, then the input's term
+    assert "c*damper_bogie_1.node' + kb*damper_bogie_1.node - c*z_bogie' = 0" in r.stdout
 
 
 def test_show_suspension_static_stiffness():
@@ -132,7 +134,7 @@ def test_show_a_model_without_a_grounded_element(tmp_path):
     r = _run_in(tmp_path, "show", "quarter.py", "--state-space")
     assert r.returncode == 0, r.stderr
     # m x'' + k (x - u) = 0, printed with the model's symbols
-    assert "body*k_spring + body''*m_body - k_spring*z_base = 0" in r.stdout
+    assert "m_body*body'' + k_spring*body - k_spring*z_base = 0" in r.stdout
     assert "No blocked transfer stiffness" in r.stdout
 
 
