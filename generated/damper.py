@@ -3,7 +3,7 @@
 # model-sha256: 1c771e13d036c1e369b937e2db432f69c9db235a80180e89d27e6ef50c8d432f
 # sources: damper.py reference-vehicle.toml
 # sources-sha256: d1a77c108a24a872b8eef5aae99b501df288ee9d20561190f9abec8c411b47e5
-# body-sha256: 0e30a38884732f123e96444e843f8c139af82ca5938f8ade5c3d8d4484fd2471
+# body-sha256: d5edbe7204546235da019bd81db3a6efd57db9cb1c78ecf732e9d56dc76f5f7f
 # ---- body ----
 """damper: 1 hydraulic damper(s) and 0 coil spring(s) between a blocked carbody and a driven bogie
 
@@ -202,14 +202,19 @@ def _ss_raw(shape, *p, mck=None, full=True):
 
 
 _INF = float("inf")
-_RATIOS = frozenset(n for n, u in UNITS.items() if u == "-")   # damping ratios [-]
+_RATIOS = frozenset(n for n, u in UNITS.items()       # modal damping ratios [-]
+                    if u == "-" and n.startswith("zeta_"))
 
 
 def _ratio_warning(name, v):
+    import sys
     import warnings
-    warnings.warn(f"{MODEL}: parameter {name!r} [-] is a ratio and got {v!r} > 1 (a damping "
-                  f"ratio of more than critical); a percentage? 2 % is 0.02", UserWarning,
-                  stacklevel=4)
+    frame, level = sys._getframe(0), 1          # warn at the first line outside this file
+    while frame.f_back is not None and frame.f_back.f_code.co_filename == frame.f_code.co_filename:
+        frame, level = frame.f_back, level + 1
+    warnings.warn(f"{MODEL}: parameter {name!r} [-] is a damping ratio and got {v!r} > 1 "
+                  f"(more than critical); a percentage? 2 % is 0.02", UserWarning,
+                  stacklevel=level + 1)
 
 
 def _values(params, scalar=False):
@@ -557,8 +562,12 @@ def to_frd(f_hz, **params):
         raise ValueError(f"{MODEL}: to_frd needs strictly increasing f_hz [Hz]; f_hz[{k}] = "
                          f"{f[k]:g} is followed by {f[k + 1]:g}")
     _values(params, scalar=True)
-    return control.frd(frf(f, **params), 2 * np.pi * f, inputs=list(INPUTS),
-                       outputs=list(OUTPUTS), name=MODEL)
+    import warnings
+    with warnings.catch_warnings():             # _values has warned once already
+        warnings.simplefilter("ignore", UserWarning)
+        H = frf(f, **params)
+    return control.frd(H, 2 * np.pi * f, inputs=list(INPUTS), outputs=list(OUTPUTS),
+                       name=MODEL)
 
 
 def _check_integrity():

@@ -3,7 +3,7 @@
 # model-sha256: f6d7ccc67a21545f5ef8ae8149d021296bfb0e1e89c2d4e9d9386238449fce7e
 # sources: paper_vehicle.py reference-vehicle.toml
 # sources-sha256: c44f6470ff00e12bd85c226a19039fe71bcc2297bb5c8221cbe2265d1e878089
-# body-sha256: bd9abc5252cd69394d60e76db4998b7df2dabb27431a9565f59d602dd22e6392
+# body-sha256: 90df3d7ba5f889cecc6deda34c61352f78d755a377da62a3de80ac508a1f42e4
 # ---- body ----
 """paper_vehicle: in-plane carbody on front and rear secondary suspensions
 
@@ -445,14 +445,19 @@ def _ss_raw(shape, *p, mck=None, full=True):
 
 
 _INF = float("inf")
-_RATIOS = frozenset(n for n, u in UNITS.items() if u == "-")   # damping ratios [-]
+_RATIOS = frozenset(n for n, u in UNITS.items()       # modal damping ratios [-]
+                    if u == "-" and n.startswith("zeta_"))
 
 
 def _ratio_warning(name, v):
+    import sys
     import warnings
-    warnings.warn(f"{MODEL}: parameter {name!r} [-] is a ratio and got {v!r} > 1 (a damping "
-                  f"ratio of more than critical); a percentage? 2 % is 0.02", UserWarning,
-                  stacklevel=4)
+    frame, level = sys._getframe(0), 1          # warn at the first line outside this file
+    while frame.f_back is not None and frame.f_back.f_code.co_filename == frame.f_code.co_filename:
+        frame, level = frame.f_back, level + 1
+    warnings.warn(f"{MODEL}: parameter {name!r} [-] is a damping ratio and got {v!r} > 1 "
+                  f"(more than critical); a percentage? 2 % is 0.02", UserWarning,
+                  stacklevel=level + 1)
 
 
 def _values(params, scalar=False):
@@ -800,8 +805,12 @@ def to_frd(f_hz, **params):
         raise ValueError(f"{MODEL}: to_frd needs strictly increasing f_hz [Hz]; f_hz[{k}] = "
                          f"{f[k]:g} is followed by {f[k + 1]:g}")
     _values(params, scalar=True)
-    return control.frd(frf(f, **params), 2 * np.pi * f, inputs=list(INPUTS),
-                       outputs=list(OUTPUTS), name=MODEL)
+    import warnings
+    with warnings.catch_warnings():             # _values has warned once already
+        warnings.simplefilter("ignore", UserWarning)
+        H = frf(f, **params)
+    return control.frd(H, 2 * np.pi * f, inputs=list(INPUTS), outputs=list(OUTPUTS),
+                       name=MODEL)
 
 
 def _check_integrity():

@@ -3,7 +3,7 @@
 # model-sha256: badf1380da7a0a50a4cb1facd34304f5c31e7d71a132c98b12f14860e2f71faf
 # sources: secondary_suspension.py reference-vehicle.toml
 # sources-sha256: aca79501eb497e81bba329ad1d6e28d0a0a363e0c82ce10c8c453fb0d5c006a2
-# body-sha256: ba2a8bd0ad9c41ca3078e795de3dbb2db983cd95375d9f6b9406248cb2d983b3
+# body-sha256: 640a9170d8edad1e4c4c76ec101745558686387b12da7c0c3335d252d9283367
 # ---- body ----
 """secondary_suspension: 2 hydraulic damper(s) and 4 coil spring(s) between a blocked carbody and a driven bogie
 
@@ -283,14 +283,19 @@ def _ss_raw(shape, *p, mck=None, full=True):
 
 
 _INF = float("inf")
-_RATIOS = frozenset(n for n, u in UNITS.items() if u == "-")   # damping ratios [-]
+_RATIOS = frozenset(n for n, u in UNITS.items()       # modal damping ratios [-]
+                    if u == "-" and n.startswith("zeta_"))
 
 
 def _ratio_warning(name, v):
+    import sys
     import warnings
-    warnings.warn(f"{MODEL}: parameter {name!r} [-] is a ratio and got {v!r} > 1 (a damping "
-                  f"ratio of more than critical); a percentage? 2 % is 0.02", UserWarning,
-                  stacklevel=4)
+    frame, level = sys._getframe(0), 1          # warn at the first line outside this file
+    while frame.f_back is not None and frame.f_back.f_code.co_filename == frame.f_code.co_filename:
+        frame, level = frame.f_back, level + 1
+    warnings.warn(f"{MODEL}: parameter {name!r} [-] is a damping ratio and got {v!r} > 1 "
+                  f"(more than critical); a percentage? 2 % is 0.02", UserWarning,
+                  stacklevel=level + 1)
 
 
 def _values(params, scalar=False):
@@ -638,8 +643,12 @@ def to_frd(f_hz, **params):
         raise ValueError(f"{MODEL}: to_frd needs strictly increasing f_hz [Hz]; f_hz[{k}] = "
                          f"{f[k]:g} is followed by {f[k + 1]:g}")
     _values(params, scalar=True)
-    return control.frd(frf(f, **params), 2 * np.pi * f, inputs=list(INPUTS),
-                       outputs=list(OUTPUTS), name=MODEL)
+    import warnings
+    with warnings.catch_warnings():             # _values has warned once already
+        warnings.simplefilter("ignore", UserWarning)
+        H = frf(f, **params)
+    return control.frd(H, 2 * np.pi * f, inputs=list(INPUTS), outputs=list(OUTPUTS),
+                       name=MODEL)
 
 
 def _check_integrity():

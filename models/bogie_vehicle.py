@@ -4,8 +4,7 @@ track.
 
 ::
 
-     floor_rear            floor_centre             floor_front     (outputs: accelerations,
-                                                                      also bogie_*_centre)
+     floor_rear            floor_centre             floor_front     (outputs: accelerations)
    ======o========================o========================o======   carbody (8 modes)
           |||| secondary suspension (2 dampers + 4 coil springs) ||||
       ===o=====  bogie_rear                     bogie_front  =====o===   rigid beams
@@ -18,6 +17,12 @@ track.
 generated module), so :func:`symrail.response.track_response` delays each one.  Shared
 parameters: ``c, kb, ks, cs, ms`` (secondary), ``m_bogie, J_bogie, kp, cp`` (bogies).
 Values: ``reference-vehicle.toml`` and ``bogie-vehicle.toml``.
+
+The outputs are the floor accelerations only, so that ``to_ss`` works: a bogie frame's
+acceleration feels the primary dashpot's force ``cp (z_w' - ...)`` at once, a direct
+feedthrough of the wheelsets' velocity that no proper state space has.  For bogie
+accelerations add ``Acceleration("a_bogie", at="bogie_front.centre")`` to the model and
+use ``frf``.
 """
 
 from pathlib import Path
@@ -80,6 +85,4 @@ def build(carbody=None, n_dampers=None, n_springs=None, bushings: int = 1, **val
         wheelset += 2
     for point in ref["carbody"]["outputs"]:
         model.add(Acceleration(point, at=f"carbody.{point}"))
-    for end in ("front", "rear"):
-        model.add(Acceleration(f"bogie_{end}_centre", at=f"bogie_{end}.centre"))
     return model

@@ -291,7 +291,7 @@ frame.add(Input("w1", x=a / 2), Input("w2", x=-a / 2),
           Acceleration("a_centre", at="frame.centre"))
 display(frame.derive())
 m = build(frame).mck()
-print("bogie modes, carbody held [Hz]:",
+print("bogie frame on its primary suspension alone, modes [Hz]:",
       np.sort(np.sqrt(np.linalg.eigvals(np.linalg.solve(m["M"], m["K"])).real)) / (2 * np.pi))'''),
 ("md", "## The whole vehicle: 24 dofs, four wheelset inputs with their positions"),
 ("code", '''from symrail.loader import import_generated
@@ -317,12 +317,12 @@ for j, point in enumerate(paper.OUTPUTS):
 ax[0].set_ylabel("acceleration PSD [(m/s^2)^2/Hz]"); ax[0].legend(fontsize=8)
 ax[0].set_ylim(1e-7, 1)                        # the nulls go far lower
 print("rms 0.5-30 Hz [m/s^2]   paper:", band_rms(f, P_paper, (0.5, 30)).round(3),
-      "  with bogies:", band_rms(f, P_bogie[:3], (0.5, 30)).round(3))'''),
+      "  with bogies:", band_rms(f, P_bogie, (0.5, 30)).round(3))'''),
 ("md", "## Sensitivity to the primary stiffness\n\nEvery parameter may be an array, so a sweep of `kp` is one call."),
 ("code", '''kp = bog["primary"]["kp"] * np.array([0.25, 1.0, 4.0])
-P = track_psd(bogies.frf(f, kp=kp), f, Sz, bogies.INPUT_POSITIONS, V)     # (3 kp, 5 outputs, n_f)
+P = track_psd(bogies.frf(f, kp=kp), f, Sz, bogies.INPUT_POSITIONS, V)     # (3 kp, 3 points, n_f)
 for i, k in enumerate(kp):
-    print(f"kp = {k:.3g} N/m: floor rms 0.5-30 Hz", band_rms(f, P[i, :3], (0.5, 30)).round(3), "m/s^2")'''),
+    print(f"kp = {k:.3g} N/m: floor rms 0.5-30 Hz", band_rms(f, P[i], (0.5, 30)).round(3), "m/s^2")'''),
 ], NB / "05_bogies_and_primary_suspension.ipynb")
 
 if CHECK:

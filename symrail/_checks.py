@@ -72,8 +72,12 @@ def _entry(default: str):
     import sys
     package = os.path.dirname(os.path.abspath(__file__)) + os.sep
     frame, level, entry = sys._getframe(2), 2, default
-    while frame is not None and os.path.abspath(frame.f_code.co_filename).startswith(package):
-        entry, frame, level = frame.f_code.co_name, frame.f_back, level + 1
+    while frame is not None and (
+            os.path.abspath(frame.f_code.co_filename).startswith(package)
+            or (frame.f_code.co_name == "__init__" and frame.f_code.co_filename == "<string>")):
+        if not frame.f_code.co_name.startswith("<") and frame.f_code.co_name != "__init__":
+            entry = frame.f_code.co_name          # a dataclass's generated __init__ is
+        frame, level = frame.f_back, level + 1    # skipped: it is symrail's, not the user's
     return entry, level
 
 

@@ -26,7 +26,7 @@ def _model_files(paths, folder):
 def cmd_generate(args):
     from .codegen import generate_source, load_model, model_sources, write_module
     from .staleness import compare
-    from .loader import models_dir
+    from .loader import generated_for, models_dir
     stale = []
     try:
         folder = models_dir(args.models_dir).resolve()
@@ -38,9 +38,12 @@ def cmd_generate(args):
         model, module = load_model(path)
         # a model of the models folder goes to generated/ beside it; others to ./generated
         inside = folder is not None and path.resolve().parent == folder
-        out = Path(args.out) if args.out else (folder.parent / "generated" if inside
+        out = Path(args.out) if args.out else (generated_for(folder) if inside
                                                else Path("generated"))
-        source = f"{folder.name}/{path.name}" if inside else str(path)
+        # a wheel's copies (symrail/_models) were generated from the checkout's models/
+        label = "models" if folder is not None and folder.name == "_models" else \
+            (folder.name if folder is not None else "")
+        source = f"{label}/{path.name}" if inside else str(path)
         text = generate_source(model, source=source, source_files=model_sources(module))
         target = out / f"{path.stem}.py"
         if args.check:
@@ -276,6 +279,10 @@ def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
         return args.func(args)
+    except BrokenPipeError:            # `symrail show | head`: the reader left; stop quietly
+        import os
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except (ValueError, TypeError, KeyError, OSError, ImportError) as err:
         msg = err.args[0] if isinstance(err, KeyError) and err.args else err
         print(f"symrail: error: {msg}", file=sys.stderr)

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from numbers import Real
 
 import sympy as sp
 
@@ -428,7 +429,7 @@ class RigidBeam(ModalBody):
         [kg] mass (default parameter ``m_<name>``).
     J : float or Parameter
         [kg m^2] pitch inertia about the point x = 0 (default parameter ``J_<name>``).
-    points : dict
+    points_x : dict
         Point name -> x [m] along the body, x = 0 at its centre of mass.
     """
 
@@ -443,7 +444,7 @@ class RigidBeam(ModalBody):
             raise TypeError(f"RigidBeam {self.name!r}: points_x must be a dict point name -> "
                             f"x [m] with at least one point, got {self.points_x!r}")
         bad = {k: v for k, v in self.points_x.items() if isinstance(v, bool)
-               or not isinstance(v, (int, float)) or not math.isfinite(v)}
+               or not isinstance(v, Real) or not math.isfinite(v)}
         if bad:
             raise TypeError(f"RigidBeam {self.name!r}: every point's x must be a finite "
                             f"number [m], got {bad!r}")
@@ -482,7 +483,7 @@ class Input(Component):
     def __post_init__(self):
         super().__post_init__()
         if self.x is not None:
-            if isinstance(self.x, bool) or not isinstance(self.x, (int, float)) \
+            if isinstance(self.x, bool) or not isinstance(self.x, Real) \
                     or not math.isfinite(self.x):
                 raise TypeError(f"Input {self.name!r}: x must be a finite number [m] or None, "
                                 f"got {self.x!r}")

@@ -6,11 +6,11 @@ one-sided floor acceleration PSD ``S_a = |H_front + H_rear e^{-j w d/V}|^2
 S_z`` (:func:`symrail.response.psd_response`, ``S_z`` the one-sided
 temporal track PSD of :func:`symrail.track.temporal_psd`):
 
-- ``"Wb_rms"``: Wb-weighted rms [m/s^2] over 0.5-80 Hz, clipped to the
-  frequency grid (:func:`symrail.comfort.weighted_rms`);
+- ``"Wb_rms"``: Wb-weighted rms [m/s^2] from 0.5 Hz to the top of the frequency grid
+  (ISO 2631-1's 0.5-80 Hz cut to the model's band; :func:`symrail.comfort.weighted_rms`);
 - ``"Wb_p95"``: 95th percentile of the 5-s Wb rms values [m/s^2], Gaussian
   estimate (:func:`symrail.comfort.stationary_p95`, ``method="chi2"``);
-- ``"Wz"``: Sperling's ride index [-] (:func:`symrail.comfort.sperling`).
+- ``"Wz"``: Sperling's ride index [-] over 0.5-30 Hz (:func:`symrail.comfort.sperling`).
 
 :func:`optimize` searches ``c`` and ``kb`` (and the coil-spring surge mass
 ``ms`` with ``surge=True``) inside bounds: a batched grid in log-parameters
@@ -430,7 +430,7 @@ def optimize_cli(args) -> int:
     (``--c-range``, ``--kb-range``), ms in [0.5, 2] x nominal (log-symmetric, so the
     nominal ms is the middle slice of an odd search grid); ``--grid`` points each.
     """
-    from symrail.loader import import_generated
+    from symrail.loader import generated_for, import_generated
     from symrail.plots import save
     from symrail.reproduce import SPECTRUM_OF_TOML
     from symrail.vehicle import load_vehicle
@@ -443,7 +443,7 @@ def optimize_cli(args) -> int:
                                                                     run["track_psd"])
     from symrail.track import get_spectrum
     spectrum = get_spectrum(spectrum).name              # an unknown name: did-you-mean
-    module = import_generated("paper_vehicle", models_dir.resolve().parent / "generated")
+    module = import_generated("paper_vehicle", generated_for(models_dir))
     f = np.linspace(run["f_min"], run["f_max"], _CLI_FREQUENCIES)
     ranges = {"c": getattr(args, "c_range", None) or (0.1, 4.0),
               "kb": getattr(args, "kb_range", None) or (0.1, 10.0)}

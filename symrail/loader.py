@@ -2,8 +2,9 @@
 (``generated/NAME.py``) by path, without sympy.
 
 A bare name is looked up in ``./models`` (``./generated``) first, then in the folder of
-the same name in the symrail checkout the package runs from, so a user's own folder of
-models does not hide the reference vehicle's.
+the same name in the symrail checkout the package runs from (an editable install), then
+in the copies a wheel carries (``symrail/_models``, ``symrail/_generated``), so a user's
+own folder of models does not hide the reference vehicle's.
 """
 
 from __future__ import annotations
@@ -13,8 +14,8 @@ import importlib.util
 import sys
 from pathlib import Path
 
-__all__ = ["checkout", "generated_dir", "import_generated", "models_dir", "find_model",
-           "find_generated", "vehicle_models_dir"]
+__all__ = ["checkout", "generated_dir", "generated_for", "import_generated", "models_dir",
+           "find_model", "find_generated", "vehicle_models_dir"]
 
 VEHICLE_TOML = "reference-vehicle.toml"
 
@@ -27,6 +28,9 @@ def checkout() -> Path | None:
     return None
 
 
+_PACKAGED = Path(__file__).resolve().parent           # symrail/_models, symrail/_generated
+
+
 def _folders(kind: str, directory=None) -> list:
     """Where ``kind`` ("models" or "generated") files are looked up, in order."""
     if directory is not None:
@@ -35,7 +39,18 @@ def _folders(kind: str, directory=None) -> list:
     root = checkout()
     if root is not None and (root / kind).resolve() != out[0].resolve():
         out.append(root / kind)
+    elif root is None and (_PACKAGED / f"_{kind}").is_dir():
+        out.append(_PACKAGED / f"_{kind}")              # a wheel's copies
     return out
+
+
+def generated_for(models_folder) -> Path:
+    """The generated modules of a models folder: ``generated/`` beside it (a checkout or a
+    project), or ``_generated/`` beside a wheel's ``_models/``."""
+    folder = Path(models_folder).resolve()
+    if folder.name == "_models" and (folder.parent / "_generated").is_dir():
+        return folder.parent / "_generated"
+    return folder.parent / "generated"
 
 
 def generated_dir(directory=None) -> Path:
@@ -81,29 +96,31 @@ def _find(kind: str, name, directory=None) -> Path:
     text = str(name)
     path = Path(text)
     folders = _folders(kind, directory)
-    if path.suffix or len(path.parts) > 1:                  # a path, not a bare name
+    stem = text[:-3] if text.endswith(".py") else text      # "my.v2" is a name, not a path
+    if len(path.parts) > 1:                                  # a path
         if path.is_file():
             return path
         root = checkout()
         if directory is None and not path.is_absolute() and root is not None \
                 and (root / path).is_file():
             return root / path                              # "models/x.py" of the checkout
-        if path.suffix == ".py" and len(path.parts) == 1:
-            return _find(kind, path.stem, directory)        # "paper_vehicle.py"
-    else:
+        stem = path.name[:-3] if path.name.endswith(".py") else path.name
+    else:                                                    # a name, or NAME.py
         for folder in folders:
-            if (folder / f"{text}.py").is_file():
-                return folder / f"{text}.py"
+            if (folder / f"{stem}.py").is_file():
+                return folder / f"{stem}.py"
+        if directory is None and text.endswith(".py") and path.is_file():
+            return path                                      # a file of the current folder
     known = sorted({p.stem for f in folders if f.is_dir() for p in f.glob("*.py")
                     if not p.name.startswith("_")})
-    close = difflib.get_close_matches(path.stem, known, n=1)
+    close = difflib.get_close_matches(stem, known, n=1)
     label = "model file" if kind == "models" else "generated module"
     raise FileNotFoundError(
         f"{label} {text!r} does not exist"
         + (f"; did you mean {close[0]!r}?" if close else "")
         + (f"; {kind} in {' and '.join(repr(str(f)) for f in folders if f.is_dir())}: "
            f"{', '.join(known)}" if known else "")
-        + (f" (write it with `symrail generate {path.stem}`)" if kind == "generated" else ""))
+        + (f" (write it with `symrail generate {stem}`)" if kind == "generated" else ""))
 
 
 def find_model(name, directory=None) -> Path:

@@ -25,7 +25,7 @@ import numpy as np
 from . import plots
 from .comfort import sperling, weighted_rms
 from .components import surge_frequency
-from .loader import import_generated
+from .loader import generated_for, import_generated
 from .response import psd_response
 from .track import temporal_psd
 from .vehicle import load_vehicle
@@ -284,7 +284,7 @@ def reproduce(out="results", n_freq=1500, models_dir="models", generated=None,
     out.mkdir(parents=True, exist_ok=True)
     toml = Path(models_dir) / "reference-vehicle.toml"
     if generated is None:
-        generated = Path(models_dir).resolve().parent / "generated"
+        generated = generated_for(models_dir)
     steps = tqdm(total=3, desc="symrail reproduce", disable=not progress, unit="step")
     steps.set_postfix_str("frequency responses")
     st = compute(toml, n_freq=n_freq, generated=generated)

@@ -66,8 +66,8 @@ def input_delays(positions, speed) -> np.ndarray:
     ----------
     positions : sequence of float or dict
         [m] x of each input along the vehicle, positive to the front, in the order of
-        the model's inputs; a dict (a generated module's ``INPUT_POSITIONS``) gives
-        its values in order.
+        the model's inputs (``INPUTS``); a dict is taken in its own order, which must be
+        that order: a generated module's ``INPUT_POSITIONS`` is.
     speed : float
         [m/s] train speed V, > 0.
     """

@@ -49,8 +49,8 @@ def vehicle():
 
 
 def hand_frf(f_hz, **params):
-    """Hand FRF (*outputs, inputs, n_f*): outputs HAND_OUTPUTS then the bogie centres,
-    inputs z_w1..z_w4. Coordinates: 8 modal q, then per bogie its 6 suspension nodes,
+    """Hand FRF (*outputs, inputs, n_f*): outputs HAND_OUTPUTS (floor points), inputs
+    z_w1..z_w4. Coordinates: 8 modal q, then per bogie its 6 suspension nodes,
     z_bogie and theta_bogie."""
     p = {**SUSP_DEFAULTS, **BOGIE_DEFAULTS, **params}
     nq, per = len(MODES), 8
@@ -74,11 +74,9 @@ def hand_frf(f_hz, **params):
 
     elements, masses = bogie_elements(p)
     internal = sorted({nd for e in elements for nd in e[2:] if nd not in ("body", "bogie")})
-    centre = {}
     for b, end in enumerate(("front", "rear")):
         off = nq + b * per
         zb, th = off + 6, off + 7
-        centre[end] = unit(zb)
 
         def node_vec(node, end=end, off=off, zb=zb):
             if node == "body":
@@ -93,8 +91,7 @@ def hand_frf(f_hz, **params):
                 a = unit(zb) + x * unit(th) - unit(n + j)
                 Kf += p["kp"] * np.outer(a, a)
                 Cf += p["cp"] * np.outer(a, a)
-    Y = np.array([point(o)[:n] for o in HAND_OUTPUTS]
-                 + [centre[e][:n] for e in ("front", "rear")])
+    Y = np.array([point(o)[:n] for o in HAND_OUTPUTS])
     M, C, K, Cu, Ku = Mf[:n, :n], Cf[:n, :n], Kf[:n, :n], Cf[:n, n:], Kf[:n, n:]
     out = []
     for f in np.atleast_1d(f_hz):
@@ -108,7 +105,8 @@ def test_structure_and_input_positions(vehicle):
     # bogie-vehicle.toml: 20 + 2 x 2 = 24 dofs; states: 20 inertial dofs x 2 + 4 damper nodes
     assert len(vehicle.DOFS) == 24 and len(vehicle.STATES) == 44
     assert vehicle.INPUTS == tuple(WHEELSETS)
-    assert vehicle.OUTPUTS == (*HAND_OUTPUTS, "bogie_front_centre", "bogie_rear_centre")
+    assert vehicle.OUTPUTS == HAND_OUTPUTS
+    assert vehicle.to_ss().nstates == 44               # floor outputs only: proper
     expected = {"z_w1": D / 2 + A / 2, "z_w2": D / 2 - A / 2,
                 "z_w3": -D / 2 + A / 2, "z_w4": -D / 2 - A / 2}
     assert vehicle.INPUT_POSITIONS == pytest.approx(expected, abs=1e-12)
@@ -143,7 +141,7 @@ def test_stiff_primary_tends_to_the_paper_vehicle_times_the_wheelbase_filter():
     stiff = _built("bogie_vehicle", kp=1e11)
     paper = _generated("paper_vehicle")
     f = np.linspace(0.1, 30.0, 300)
-    G = track_response(stiff.frf(f), f, stiff.INPUT_POSITIONS, V)[:3]
+    G = track_response(stiff.frf(f), f, stiff.INPUT_POSITIONS, V)
     # paper vehicle: its front input is the front bogie centre, a/2 behind the leading
     # wheelset, which moves (z_1 + z_2)/2 = z (1 + e^{-j w a/V}) / 2 for the track z at z_w1
     G0 = combined_response(paper.frf(f), f, D, V) * (1 + np.exp(-2j * np.pi * f * A / V)) / 2
@@ -151,7 +149,7 @@ def test_stiff_primary_tends_to_the_paper_vehicle_times_the_wheelbase_filter():
     assert np.all(err < 1e-3), err
     # and with the TOML's primary the bogie modes make a difference (so the limit is not
     # trivially met): more than 20 % somewhere over 0.1-30 Hz
-    Gd = track_response(_generated("bogie_vehicle").frf(f), f, stiff.INPUT_POSITIONS, V)[:3]
+    Gd = track_response(_generated("bogie_vehicle").frf(f), f, stiff.INPUT_POSITIONS, V)
     assert np.all(np.abs(Gd - G0).max(axis=-1) > 0.2 * np.abs(G0).max(axis=-1))
 
 
@@ -168,16 +166,55 @@ def test_track_response_equals_eq1_for_the_paper_vehicle():
 
 
 def test_toml_bogie_frequencies():
-    # bogie-vehicle.toml comment: with the carbody held, bounce sqrt(2 kp / m) / (2 pi) =
-    # 13.7 Hz and pitch sqrt(2 kp (a/2)^2 / J) / (2 pi) = 19.6 Hz; here from a model of one
-    # bogie frame on its primary suspension
+    # bogie-vehicle.toml comment: on its primary suspension alone the frame bounces at
+    # sqrt(2 kp / m) / (2 pi) = 13.7 Hz and pitches at sqrt(2 kp (a/2)^2 / J) / (2 pi) = 19.6 Hz
+    p = BOGIE_DEFAULTS
+    closed = [np.sqrt(2 * p["kp"] / p["m_bogie"]) / (2 * np.pi),
+              np.sqrt(2 * p["kp"] * (A / 2) ** 2 / p["J_bogie"]) / (2 * np.pi)]
+    np.testing.assert_allclose(closed, [13.7, 19.6], atol=0.05)
     m = Model("bogie")
     m.add(Input("w1", x=A / 2), Input("w2", x=-A / 2),
-          RigidBeam("frame", m=BOGIE_DEFAULTS["m_bogie"], J=BOGIE_DEFAULTS["J_bogie"],
+          RigidBeam("frame", m=p["m_bogie"], J=p["J_bogie"],
                     points_x={"w1": A / 2, "w2": -A / 2, "c": 0.0}),
-          *[KelvinVoigt(f"p{i}", a=f"frame.{w}", b=w, k=BOGIE_DEFAULTS["kp"],
-                        c=BOGIE_DEFAULTS["cp"]) for i, w in enumerate(("w1", "w2"))],
+          *[KelvinVoigt(f"p{i}", a=f"frame.{w}", b=w, k=p["kp"], c=p["cp"])
+            for i, w in enumerate(("w1", "w2"))],
           Acceleration("a_c", at="frame.c"))
     mats = build(m).mck()
-    f = np.sort(np.sqrt(np.linalg.eigvals(np.linalg.solve(mats["M"], mats["K"])).real)) / (2 * np.pi)
-    np.testing.assert_allclose(f, [13.7, 19.6], atol=0.05)
+    f = np.sort(np.sqrt(np.linalg.eigvals(np.linalg.solve(mats["M"], mats["K"])).real))
+    np.testing.assert_allclose(f / (2 * np.pi), closed, rtol=1e-12)
+
+
+def test_bogie_bounce_with_the_secondary_to_a_held_carbody():
+    # the TOML's "15.0 Hz (|s| / (2 pi), damping ratio 0.21)": the bounce root of
+    # m s^2 + 2 (kp + cp s) + K_sec(s) = 0 with K_sec the secondary's driving-point stiffness
+    # at the bogie, its other end held: n_d s c kb / (kb + s c) + n_s k1 (k1 + ms s^2) /
+    # (2 k1 + ms s^2), k1 = ks + cs s (the surge mass moves with the bogie end; the blocked
+    # *transfer* stiffness has k1^2 instead), as a polynomial; against the poles of the
+    # symrail model of the same bogie (RigidBeam + primary + secondary to ground)
+    from numpy.polynomial import polynomial as Pn
+
+    from symrail.outputs import Displacement
+    from symrail.vehicle import (bogie_frame, bogie_parameters, bogie_suspension,
+                                 primary_suspension, suspension_parameters)
+    p, s_ = {**SUSP_DEFAULTS, **BOGIE_DEFAULTS}, SUSP_DEFAULTS
+    n_d, n_s = REF["suspension"]["n_dampers"], REF["suspension"]["n_springs"]
+    k1 = [s_["ks"], s_["cs"]]                                   # ks + cs s
+    den_d = [s_["kb"], s_["c"]]                                 # kb + c s
+    den_s = Pn.polyadd(Pn.polymul([2.0], k1), [0.0, 0.0, s_["ms"]])   # 2 k1 + ms s^2
+    body = [2 * p["kp"], 2 * p["cp"], p["m_bogie"]]
+    char = Pn.polyadd(Pn.polyadd(
+        Pn.polymul(body, Pn.polymul(den_d, den_s)),
+        Pn.polymul([0.0, n_d * s_["c"] * s_["kb"]], den_s)),
+        Pn.polymul(n_s * np.array(Pn.polymul(k1, Pn.polyadd(k1, [0.0, 0.0, s_["ms"]]))), den_d))
+    roots = Pn.polyroots(char)
+    bounce = roots[np.argmin(np.abs(np.abs(roots) / (2 * np.pi) - 15.0))]
+    assert abs(bounce) / (2 * np.pi) == pytest.approx(15.0, abs=0.05)
+    assert -bounce.real / abs(bounce) == pytest.approx(0.21, abs=0.005)
+    m = Model("held")
+    bp, sp_ = bogie_parameters(BOGIE_DEFAULTS), suspension_parameters(dict(SUSP_DEFAULTS))
+    m.add(Input("w1"), Input("w2"), bogie_frame("front", bp, A),
+          *primary_suspension("front", bp, ("w1", "w2")),
+          *bogie_suspension("front", "ground", "bogie_front.centre", sp_, n_d, n_s),
+          Displacement("z_c", at="bogie_front.centre"))
+    poles = np.linalg.eigvals(build(m).abcd()[0])
+    assert np.min(np.abs(poles - bounce)) < 1e-6 * abs(bounce)

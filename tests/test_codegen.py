@@ -357,3 +357,17 @@ def test_a_damping_ratio_above_one_warns_as_a_likely_percentage(paper_generated)
     with pytest.warns(UserWarning, match="percentages"):
         beam_modal_table(L=25.0, mass=4e4, f1=10.0, n_bending=1, damping=2.0,
                          points={"a": 0.0})
+
+
+def test_ratio_warnings_point_at_the_callers_line_once(paper_generated):
+    import warnings
+    from symrail.modaltable import ModalTable
+    f = np.array([1.0, 10.0])
+    for call in (lambda: paper_generated.frf(f, zeta_carbody_bending_1=2.0),
+                 lambda: paper_generated.to_frd(f, zeta_carbody_bending_1=2.0),
+                 lambda: ModalTable(("m",), (5.0,), (2.0,), (1.0,), ("p",), [[1.0]])):
+        with warnings.catch_warnings(record=True) as seen:
+            warnings.simplefilter("always")
+            call()
+        assert len(seen) == 1, [str(w.message) for w in seen]
+        assert seen[0].filename == __file__, seen[0].filename

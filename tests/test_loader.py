@@ -69,3 +69,15 @@ def test_the_vehicle_folder_is_the_one_with_the_reference_toml(user_folder):
     assert loader.vehicle_models_dir() == REPO / "models"
     with pytest.raises(FileNotFoundError, match="reference-vehicle.toml"):
         loader.vehicle_models_dir(user_folder / "models")
+
+
+def test_dotted_names_and_directory_first(user_folder):
+    import shutil
+    src = REPO / "generated" / "damper.py"
+    shutil.copy(src, user_folder / "generated" / "my.v2.py")
+    assert loader.find_generated("my.v2") == user_folder / "generated" / "my.v2.py"
+    assert loader.find_generated("my.v2.py") == user_folder / "generated" / "my.v2.py"
+    # a file of the same name in the current folder does not shadow the directory's
+    (user_folder / "paper_vehicle.py").write_text("raise SystemExit('impostor')\n")
+    got = loader.find_generated("paper_vehicle.py", REPO / "generated")
+    assert got == REPO / "generated" / "paper_vehicle.py"

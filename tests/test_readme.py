@@ -39,7 +39,7 @@ def test_every_python_block_runs_in_sequence(monkeypatch):
     for code in blocks:
         exec(compile(code, "README.md", "exec"), ns)
     f, V, P = ns["f"], ns["V"], ns["P"]
-    assert P.shape == (2, 5, f.size)
+    assert P.shape == (2, 3, f.size)
     H = ns["bogies"].frf(f, kp=9e6)
     tau = np.array([0.0, 2.5, 17.5, 20.0]) / V
     G = np.einsum("oif,if->of", H, np.exp(-2j * np.pi * tau[:, None] * f))
