@@ -5,7 +5,9 @@
   (evaluated by an inverse FFT), and the rear input, the same harmonic sum at
   ``t - d / V`` (exact phase shift of every harmonic, no sample shifting).
 - :func:`simulate`: the generated state space driven by the two inputs
-  (first-order hold on an oversampled, band-limited interpolation of the inputs).
+  (first-order hold on an oversampled, band-limited interpolation of the inputs);
+  :func:`simulate_inputs` for any number of inputs, e.g. the four wheelsets of
+  ``generated/bogie_vehicle.py`` fed by :meth:`Realisation.at_positions`.
 - :func:`welch_psd`: one-sided Welch PSD [unit^2/Hz] of the outputs, to set
   against :func:`symrail.response.psd_response`, with its normalised
   standard error.
@@ -34,8 +36,16 @@ from symrail._checks import speed as _speed
 from symrail.comfort import percentile95, running_rms, weight_time_history
 from symrail.track import delay_s, temporal_psd
 
-__all__ = ["Realisation", "track_realisation", "simulate", "welch_psd",
+__all__ = ["Realisation", "track_realisation", "simulate", "simulate_inputs", "welch_psd",
            "welch_standard_error", "comfort_from_time_history"]
+
+
+def _synth(n, k, amp, phase):
+    """``z_m = sum_k A_k cos(2 pi k m / n + phase_k)`` for m = 0 .. n-1, by one inverse FFT
+    (``(n / 2) irfft(X)``, ``X_k = A_k e^{j phase_k}``)."""
+    X = np.zeros(n // 2 + 1, dtype=complex)
+    X[k] = amp * np.exp(1j * phase)
+    return np.fft.irfft(X, n=n) * (n / 2.0)
 
 
 @dataclass(frozen=True)
@@ -66,6 +76,27 @@ class Realisation:
     amplitude: np.ndarray
     phase: np.ndarray
     delay: float | None
+
+    def at_positions(self, positions, speed):
+        """[m] the profile met by inputs at ``positions``, shape ``(n_in, N)``: the front
+        profile (that of the leading input) delayed by each input's distance behind the
+        leading one, ``(x_lead - x_i) / V`` (exact phase shift of every harmonic).
+
+        Parameters
+        ----------
+        positions : sequence of float or dict
+            [m] x of each input, positive to the front (a generated module's
+            ``INPUT_POSITIONS``; see :func:`symrail.response.input_delays`).
+        speed : float
+            [m/s] the speed the realisation was made for.
+        """
+        from symrail.response import input_delays
+        tau = input_delays(positions, speed)
+        n = self.t.size
+        period = n * (self.t[1] - self.t[0])
+        k = np.rint(self.f_hz * period).astype(int)
+        return np.array([_synth(n, k, self.amplitude, self.phase - 2.0 * np.pi * self.f_hz * d)
+                         for d in tau])
 
     def harmonic_sum(self, t):
         """[m] the front profile's harmonic sum at times ``t`` [s], evaluated directly."""
@@ -134,14 +165,8 @@ def track_realisation(spectrum, speed, duration, fs, seed, pivot_pitch=None, ban
     amp = np.sqrt(2.0 * np.asarray(s) / period)
     phase = rng.uniform(0.0, 2.0 * np.pi, size=f.size)
 
-    def synth(ph):
-        # z_n = sum_k A_k cos(2 pi k n / N + ph_k) = (N / 2) irfft(X), X_k = A_k e^{j ph_k}
-        X = np.zeros(n // 2 + 1, dtype=complex)
-        X[k] = amp * np.exp(1j * ph)
-        return np.fft.irfft(X, n=n) * (n / 2.0)
-
-    z_front = synth(phase)
-    z_rear = None if tau is None else synth(phase - 2.0 * np.pi * f * tau)
+    z_front = _synth(n, k, amp, phase)
+    z_rear = None if tau is None else _synth(n, k, amp, phase - 2.0 * np.pi * f * tau)
     return Realisation(np.arange(n) / fs, z_front, z_rear, f, amp, phase, tau)
 
 
@@ -259,28 +284,51 @@ def simulate(module_or_ss, t, z_front, z_rear, oversample=4, **params):
         (accelerations [m/s^2]).
     """
     sys = _system(module_or_ss, params)
-    if isinstance(oversample, bool) or not isinstance(oversample, (int, np.integer)) \
-            or oversample < 1:
-        raise ValueError(f"simulate: oversample={oversample!r}, expected an integer >= 1")
-    tt = np.asarray(t, dtype=float)
-    if tt.ndim != 1 or tt.size < 2 or not np.all(np.isfinite(tt)):
-        raise ValueError(f"simulate: t must be a finite 1-D array of >= 2 times [s], "
-                         f"got shape {tt.shape}")
-    dt = np.diff(tt)
-    if dt[0] <= 0 or np.max(np.abs(dt - dt[0])) > 1e-9 * max(abs(tt[-1]), dt[0]):
-        raise ValueError("simulate: t must be uniformly spaced and increasing [s]")
     if sys.ninputs != 2:
         raise ValueError(f"simulate: the system has {sys.ninputs} inputs, expected 2 "
-                         "(z_front, z_rear)")
-    u = []
+                         "(z_front, z_rear); use simulate_inputs for any number")
     for name, z in (("z_front", z_front), ("z_rear", z_rear)):
         if z is None:
             hint = (" (a realisation made without pivot_pitch has no rear input: pass "
                     "pivot_pitch to track_realisation)" if name == "z_rear" else "")
             raise ValueError(f"simulate: {name} is None{hint}")
+    return _simulate("simulate", sys, t, (("z_front", z_front), ("z_rear", z_rear)),
+                     oversample)
+
+
+def simulate_inputs(module_or_ss, t, u, oversample=4, **params):
+    """:func:`simulate` for any number of inputs: ``u`` [m] has shape ``(n_inputs, n_t)``,
+    one row per input in the model's input order (e.g. ``Realisation.at_positions(
+    module.INPUT_POSITIONS, speed)``).  Returns ``(n_out, n_t)``."""
+    sys = _system(module_or_ss, params)
+    try:
+        rows = np.asarray(u, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"simulate_inputs: u must be an array (n_inputs, n_t) [m], got "
+                        f"{type(u).__name__}") from None
+    if rows.ndim != 2 or rows.shape[0] != sys.ninputs:
+        raise ValueError(f"simulate_inputs: u has shape {rows.shape}, expected "
+                         f"({sys.ninputs}, n_t): one row per input of the system")
+    names = list(getattr(sys, "input_labels", None) or [f"u[{i}]" for i in range(len(rows))])
+    return _simulate("simulate_inputs", sys, t, list(zip(names, rows)), oversample)
+
+
+def _simulate(func, sys, t, named_inputs, oversample):
+    if isinstance(oversample, bool) or not isinstance(oversample, (int, np.integer)) \
+            or oversample < 1:
+        raise ValueError(f"{func}: oversample={oversample!r}, expected an integer >= 1")
+    tt = np.asarray(t, dtype=float)
+    if tt.ndim != 1 or tt.size < 2 or not np.all(np.isfinite(tt)):
+        raise ValueError(f"{func}: t must be a finite 1-D array of >= 2 times [s], "
+                         f"got shape {tt.shape}")
+    dt = np.diff(tt)
+    if dt[0] <= 0 or np.max(np.abs(dt - dt[0])) > 1e-9 * max(abs(tt[-1]), dt[0]):
+        raise ValueError(f"{func}: t must be uniformly spaced and increasing [s]")
+    u = []
+    for name, z in named_inputs:
         arr = np.asarray(z, dtype=float)
         if arr.shape != tt.shape or not np.all(np.isfinite(arr)):
-            raise ValueError(f"simulate: {name} must be finite with the shape of t "
+            raise ValueError(f"{func}: {name} must be finite with the shape of t "
                              f"{tt.shape}, got shape {arr.shape}")
         u.append(arr)
     u = np.column_stack(u)

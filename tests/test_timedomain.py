@@ -243,3 +243,32 @@ def test_comfort_from_simulated_record(paper_generated, record):
         # 80 windows: the sample 95th percentile scatters by several per cent
         np.testing.assert_allclose(out["p95"][o], comfort.stationary_p95(f, s[o], "Wb"),
                                    rtol=0.10)
+
+
+def test_four_wheelset_inputs_from_positions_and_their_steady_state():
+    # generated/bogie_vehicle.py: 4 wheelsets at INPUT_POSITIONS (x = 10, 7.5, -7.5, -10 m,
+    # models/*.toml: d/2 +- a/2). At V = 62.5 m/s the delays behind the leading wheelset
+    # are 0, 8, 56 and 64 samples at 200 Hz: circular shifts of the periodic record
+    from conftest import _generated
+    from symrail.response import track_response
+    from symrail.timedomain import simulate_inputs
+    bogies = _generated("bogie_vehicle")
+    speed = 62.5
+    r = track_realisation("erri-low", speed, 30.0, FS, seed=5)
+    u = r.at_positions(bogies.INPUT_POSITIONS, speed)
+    for row, shift in zip(u, (0, 8, 56, 64)):
+        np.testing.assert_allclose(row, np.roll(r.z_front, shift),
+                                   atol=1e-10 * np.abs(r.z_front).max())
+    # a sinusoid met by the four wheelsets: the steady state equals the delayed sum of frf
+    t = np.arange(int(30.0 * FS)) / FS
+    keep = t >= 20.0
+    tau = (10.0 - np.array([10.0, 7.5, -7.5, -10.0])) / speed
+    for f0 in (1.2, 8.0):
+        y = simulate_inputs(bogies, t, np.cos(2 * np.pi * f0 * (t[None, :] - tau[:, None])))
+        G = track_response(bogies.frf([f0]), [f0], bogies.INPUT_POSITIONS, speed)[:, 0]
+        w_t = 2 * np.pi * f0 * t[keep]
+        coef, *_ = np.linalg.lstsq(np.column_stack([np.cos(w_t), -np.sin(w_t)]),
+                                   y[:, keep].T, rcond=None)
+        np.testing.assert_allclose(coef[0] + 1j * coef[1], G, rtol=4e-3)
+    with pytest.raises(ValueError, match=r"expected \(4, n_t\)"):
+        simulate_inputs(bogies, t, u[:2, :t.size])
