@@ -169,48 +169,32 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
-def _n_freq(text):
+def _number(convert, ok, expected):
+    """An argparse type: ``convert(text)`` accepted when ``ok(value)``; ``expected()``
+    says what is wanted (evaluated only on an error)."""
+    def parse(text):
+        try:
+            value = convert(text)
+        except ValueError:
+            value = None
+        if value is None or not ok(value):
+            raise argparse.ArgumentTypeError(f"expected {expected()}, got {text!r}")
+        return value
+    return parse
+
+
+def _min_frequencies():
     from .reproduce import MIN_FREQUENCIES
-    try:
-        n = int(text)
-    except ValueError:
-        n = None
-    if n is None or n < MIN_FREQUENCIES:
-        raise argparse.ArgumentTypeError(f"expected an integer >= {MIN_FREQUENCIES} "
-                                         f"(frequencies over the vehicle's band), got {text!r}")
-    return n
+    return MIN_FREQUENCIES
 
 
-def _grid(text):
-    try:
-        n = int(text)
-    except ValueError:
-        n = None
-    if n is None or n < 3:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 3 (grid points per "
-                                         f"parameter), got {text!r}")
-    return n
-
-
-def _factor(text):
-    try:
-        v = float(text)
-    except ValueError:
-        v = None
-    if v is None or not (0 < v < float("inf")):
-        raise argparse.ArgumentTypeError(f"expected a factor > 0 of the nominal value, "
-                                         f"got {text!r}")
-    return v
-
-
-def _speed_kmh(text):
-    try:
-        v = float(text)
-    except ValueError:
-        v = None
-    if v is None or not (0 < v <= 600):
-        raise argparse.ArgumentTypeError(f"expected a speed in km/h, 0 < V <= 600, got {text!r}")
-    return v
+_n_freq = _number(int, lambda n: n >= _min_frequencies(), lambda: (
+    f"an integer >= {_min_frequencies()} (frequencies over the vehicle's band)"))
+_grid = _number(int, lambda n: n >= 3,
+                lambda: "an integer >= 3 (grid points per parameter)")
+_factor = _number(float, lambda v: 0 < v < float("inf"),
+                  lambda: "a factor > 0 of the nominal value")
+_speed_kmh = _number(float, lambda v: 0 < v <= 600, lambda: "a speed in km/h, 0 < V <= 600")
 
 
 INDEX_CHOICES = ("Wb_rms", "Wb_p95", "Wz")

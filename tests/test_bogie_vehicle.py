@@ -26,7 +26,7 @@ from symrail.model import Model
 from symrail.outputs import Acceleration
 from symrail.response import combined_response, input_delays, track_response
 from test_vehicle_by_hand import (HAND_OUTPUTS, MODES, SUSP_DEFAULTS, _add_elements,
-                                  bogie_elements, peak_relative_error)
+                                  add_modal_carbody, bogie_elements, peak_relative_error)
 
 REF = tomllib.loads((MODELS / "reference-vehicle.toml").read_text())
 BOG = tomllib.loads((MODELS / "bogie-vehicle.toml").read_text())
@@ -56,20 +56,11 @@ def hand_frf(f_hz, **params):
     nq, per = len(MODES), 8
     n, nu = nq + 2 * per, 4
     Kf, Cf, Mf = (np.zeros((n + nu, n + nu)) for _ in range(3))
-    for i, mode in enumerate(MODES):
-        w = 2 * np.pi * mode["f"]
-        Mf[i, i] += mode["modal_mass"]
-        Cf[i, i] += 2 * mode["zeta"] * w * mode["modal_mass"]
-        Kf[i, i] += w ** 2 * mode["modal_mass"]
+    point = add_modal_carbody(Kf, Cf, Mf)
 
     def unit(k):
         v = np.zeros(n + nu)
         v[k] = 1.0
-        return v
-
-    def point(name):
-        v = np.zeros(n + nu)
-        v[:nq] = [mode["phi"][name] for mode in MODES]
         return v
 
     elements, masses = bogie_elements(p)

@@ -107,6 +107,23 @@ def _add_elements(Kf, Cf, Mf, elements, masses, node_vec):
         Mf += m * np.outer(a, a)
 
 
+def add_modal_carbody(Kf, Cf, Mf):
+    """The modal carbody of the TOML header on the first ``len(MODES)`` coordinates:
+    ``m_i (q'' + 2 zeta_i w_i q' + w_i^2 q)``. Returns ``point_vec(point)``, the row vector
+    of a carbody point's displacement ``sum_i phi_i(p) q_i`` in the full coordinates."""
+    for i, mode in enumerate(MODES):
+        w = 2 * np.pi * mode["f"]
+        Mf[i, i] += mode["modal_mass"]
+        Cf[i, i] += 2 * mode["zeta"] * w * mode["modal_mass"]
+        Kf[i, i] += w ** 2 * mode["modal_mass"]
+
+    def point_vec(point):
+        v = np.zeros(Kf.shape[0])
+        v[:len(MODES)] = [mode["phi"][point] for mode in MODES]
+        return v
+    return point_vec
+
+
 def assemble_vehicle(**params):
     """Hand assembly of the 20-dof vehicle from models/reference-vehicle.toml.
 
@@ -125,17 +142,7 @@ def assemble_vehicle(**params):
     n = nq + len(HAND_INPUTS) * per_bogie
     nu = len(HAND_INPUTS)
     Kf, Cf, Mf = (np.zeros((n + nu, n + nu)) for _ in range(3))
-
-    for i, mode in enumerate(MODES):                    # modal carbody
-        w = 2 * np.pi * mode["f"]
-        Mf[i, i] += mode["modal_mass"]
-        Cf[i, i] += 2 * mode["zeta"] * w * mode["modal_mass"]
-        Kf[i, i] += w ** 2 * mode["modal_mass"]
-
-    def point_vec(point):
-        v = np.zeros(n + nu)
-        v[:nq] = [mode["phi"][point] for mode in MODES]
-        return v
+    point_vec = add_modal_carbody(Kf, Cf, Mf)
 
     elements, masses = bogie_elements(p)
     internal = sorted({nd for e in elements for nd in e[2:] if nd not in ("body", "bogie")})
