@@ -31,7 +31,7 @@ import numpy as np
 import scipy.optimize
 
 from symrail.comfort import sperling, stationary_p95, weighted_rms
-from symrail.response import band_rms, psd_response
+from symrail.response import band_rms, psd_response, track_psd
 from symrail.track import temporal_psd
 
 __all__ = ["INDICES", "LOW_BAND", "HIGH_BAND", "comfort_index", "DesignResult", "optimize",
@@ -60,6 +60,13 @@ def _index_name(index):
 
 def _output_psd(module, f, speed, spectrum, pivot_pitch, wavelength_range, params):
     s_z = temporal_psd(spectrum, f, speed, wavelength_range=wavelength_range)
+    if pivot_pitch is None:                         # any inputs, at the module's positions
+        positions = getattr(module, "INPUT_POSITIONS", None)
+        if positions is None:
+            raise ValueError(f"pivot_pitch=None needs a generated module with "
+                             f"INPUT_POSITIONS; {getattr(module, 'MODEL', module)!r} has "
+                             f"none: pass pivot_pitch [m]")
+        return track_psd(module.frf(f, **params), f, s_z, positions, speed)
     return psd_response(module.frf(f, **params), f, s_z, pivot_pitch, speed)
 
 
@@ -79,15 +86,18 @@ def comfort_index(module, f_hz, speed, spectrum, pivot_pitch, index="Wb_rms",
     ----------
     module : module
         A generated module with inputs (front, rear) bogie displacement and
-        acceleration outputs (e.g. ``generated/paper_vehicle.py``).
+        acceleration outputs (e.g. ``generated/paper_vehicle.py``), or, with
+        ``pivot_pitch=None``, any inputs at its ``INPUT_POSITIONS`` (e.g. the four
+        wheelsets of ``generated/bogie_vehicle.py``).
     f_hz : array_like
         [Hz] strictly increasing frequency grid, >= 0.
     speed : float
         [m/s] train speed, > 0.
     spectrum : str or symrail.track.Spectrum
         Track irregularity spectrum (one-sided, :mod:`symrail.track`).
-    pivot_pitch : float
-        [m] bogie pivot distance, > 0.
+    pivot_pitch : float or None
+        [m] bogie pivot distance, > 0; None: the module's ``INPUT_POSITIONS``
+        (:func:`symrail.response.track_psd`).
     index : str
         A key of :data:`INDICES`.
     wavelength_range : None, "source" or (float, float)

@@ -29,7 +29,7 @@ from symrail._checks import frequencies, speed as _speed
 from symrail.comfort import weighted_rms
 from symrail.track import rear_factor
 
-__all__ = ["track_response", "track_psd", "input_delays", "combined_response",
+__all__ = ["track_response", "track_psd", "track_frd", "input_delays", "combined_response",
            "psd_response", "band_rms", "combined_frd"]
 
 
@@ -233,17 +233,31 @@ def combined_frd(H, f_hz, pivot_pitch, speed, outputs, name="track_response"):
         Input ``"z_front"``; response ``G`` of :func:`combined_response` at
         ``omega = 2 pi f_hz`` [rad/s].
     """
+    from symrail._checks import positive
+    d = positive("combined_frd", "pivot_pitch", pivot_pitch, "m")
+    return _frd("combined_frd", H, f_hz, (d / 2, -d / 2), speed, outputs, name, "z_front")
+
+
+def track_frd(H, f_hz, positions, speed, outputs, name="track_response", input_name="z_track"):
+    """python-control ``FrequencyResponseData`` from the track at the leading input to the
+    outputs, every input delayed (:func:`track_response`); ``H`` of shape
+    ``(n_out, n_in, n_f)``, ``f_hz`` strictly increasing [Hz], one input ``input_name``."""
+    return _frd("track_frd", H, f_hz, positions, speed, outputs, name, input_name)
+
+
+def _frd(func, H, f_hz, positions, speed, outputs, name, input_name):
     import control
-    f = frequencies("combined_frd", f_hz, one_d=True)
+    f = frequencies(func, f_hz, one_d=True)
     if np.any(np.diff(f) <= 0):
-        raise ValueError("combined_frd: f_hz must be strictly increasing [Hz]")
-    H = _frf("combined_frd", H, f)
+        raise ValueError(f"{func}: f_hz must be strictly increasing [Hz]")
+    tau = input_delays(positions, speed)
+    H = _frf(func, H, f, n_in=tau.size)
     if H.ndim != 3:
-        raise ValueError(f"combined_frd: H has shape {H.shape}, expected (n_out, 2, n_f) "
+        raise ValueError(f"{func}: H has shape {H.shape}, expected (n_out, {tau.size}, n_f) "
                          "(one system)")
     names = [outputs] if isinstance(outputs, str) else list(outputs)
     if len(names) != H.shape[0] or not all(isinstance(n, str) for n in names):
-        raise ValueError(f"combined_frd: outputs={outputs!r}, expected {H.shape[0]} names (str)")
-    G = combined_response(H, f, pivot_pitch, speed)
-    return control.frd(G[:, None, :], 2.0 * np.pi * f, inputs=["z_front"], outputs=names,
+        raise ValueError(f"{func}: outputs={outputs!r}, expected {H.shape[0]} names (str)")
+    G = track_response(H, f, positions, speed)
+    return control.frd(G[:, None, :], 2.0 * np.pi * f, inputs=[input_name], outputs=names,
                        name=name)

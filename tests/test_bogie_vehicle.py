@@ -209,3 +209,18 @@ def test_bogie_bounce_with_the_secondary_to_a_held_carbody():
           Displacement("z_c", at="bogie_front.centre"))
     poles = np.linalg.eigvals(build(m).abcd()[0])
     assert np.min(np.abs(poles - bounce)) < 1e-6 * abs(bounce)
+
+
+def test_track_frd_is_the_delayed_sum_as_a_python_control_object(vehicle):
+    import control
+
+    from symrail.response import track_frd
+    f = np.linspace(0.5, 30.0, 200)
+    frd = track_frd(vehicle.frf(f), f, vehicle.INPUT_POSITIONS, V, vehicle.OUTPUTS)
+    assert isinstance(frd, control.FrequencyResponseData)
+    assert frd.input_labels == ["z_track"] and frd.output_labels == list(HAND_OUTPUTS)
+    np.testing.assert_allclose(frd.omega, 2 * np.pi * f, rtol=1e-15)
+    # the delayed sum written here (delays 0, a/V, d/V, (d + a)/V from the TOMLs)
+    tau = np.array([0.0, A, D, D + A]) / V
+    G = np.einsum("oif,if->of", vehicle.frf(f), np.exp(-2j * np.pi * tau[:, None] * f))
+    np.testing.assert_allclose(frd.fresp[:, 0, :], G, rtol=0, atol=1e-12 * np.abs(G).max())

@@ -128,3 +128,19 @@ def test_optimize_cli_writes_outputs(repo_root, tmp_path, capsys, monkeypatch):
     index = np.array([float(r[2]) for r in rows[1:]])
     best = float(out.split("at optimum: ")[1].split()[0])
     assert best <= index.min() * (1 + 1e-3)           # printed to 4 digits
+
+
+def test_comfort_index_of_the_bogie_vehicle_from_its_input_positions():
+    # pivot_pitch=None: the four wheelsets at INPUT_POSITIONS; reference written here with
+    # the delays 0, a/V, d/V, (d + a)/V (d = 17.5 m, a = 2.5 m: models/*.toml)
+    from conftest import _generated
+    bogies = _generated("bogie_vehicle")
+    H = bogies.frf(F, kp=4.5e6)
+    tau = np.array([0.0, 2.5, 17.5, 20.0]) / SPEED
+    G = np.einsum("oif,if->of", H, np.exp(-2j * np.pi * tau[:, None] * F))
+    S = np.abs(G) ** 2 * temporal_psd("erri-low", F, SPEED)
+    want = max(weighted_rms(F, s, "Wb", band=(0.5, 30.0)) for s in S)
+    got = comfort_index(bogies, F, SPEED, "erri-low", None, kp=4.5e6)
+    assert got == pytest.approx(want, rel=1e-12)
+    with pytest.raises(ValueError, match="INPUT_POSITIONS"):
+        comfort_index(object(), F, SPEED, "erri-low", None)
