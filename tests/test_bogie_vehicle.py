@@ -223,4 +223,4 @@ def test_track_frd_is_the_delayed_sum_as_a_python_control_object(vehicle):
     # the delayed sum written here (delays 0, a/V, d/V, (d + a)/V from the TOMLs)
     tau = np.array([0.0, A, D, D + A]) / V
     G = np.einsum("oif,if->of", vehicle.frf(f), np.exp(-2j * np.pi * tau[:, None] * f))
-    np.testing.assert_allclose(frd.fresp[:, 0, :], G, rtol=0, atol=1e-12 * np.abs(G).max())
+    np.testing.assert_allclose(frd.frdata[:, 0, :], G, rtol=0, atol=1e-12 * np.abs(G).max())
