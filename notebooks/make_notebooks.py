@@ -303,7 +303,7 @@ bogies = import_generated("bogie_vehicle", ROOT / "generated")
 V = ref["run"]["speed_kmh"] / 3.6
 print(len(bogies.DOFS), "dofs; inputs and x [m]:", bogies.INPUT_POSITIONS)
 print("delays behind the leading wheelset [s]:", input_delays(bogies.INPUT_POSITIONS, V).round(4))'''),
-("md", "## Floor PSDs with and without bogie frames (ERRI low, 300 km/h)\n\nThe carbody response vanishes at every floor point at the wheelbase-filter frequencies (2k+1) V / (2a), where the two wheelsets of a bogie move in antiphase and only the bogie's pitch (which the secondary suspension at its centre does not feel) is excited."),
+("md", "## Floor PSDs with and without bogie frames (ERRI low, 300 km/h)\n\nThe carbody response vanishes at every floor point at the wheelbase-filter frequencies (2k+1) V / (2a), where the two wheelsets of a bogie move in antiphase and only the bogie's pitch (which the secondary suspension at its centre does not feel) is excited. The centre point has in addition the bogie-spacing filter of notebook 02, (2k+1) V / (2d), for both vehicles (grey lines). Here d / a = 7, so the first wheelbase null, 16.67 Hz, is also the 4th bogie-spacing null of the centre: there the paper vehicle's centre vanishes too, for the other reason."),
 ("code", '''f = np.linspace(0.1, 30, 3000)
 Sz = temporal_psd("erri-low", f, V)
 P_paper = track_psd(paper.frf(f), f, Sz, paper.INPUT_POSITIONS, V)
@@ -314,11 +314,16 @@ for j, point in enumerate(paper.OUTPUTS):
     ax[j].semilogy(f, P_bogie[j], label="bogie frames on primary suspension")
     ax[j].axvline(V / (2 * a), color="k", ls=":", lw=1, label=f"wheelbase filter {V / (2 * a):.2f} Hz")
     ax[j].set_title(point); ax[j].set_xlabel("frequency [Hz]"); ax[j].grid(True, which="both", alpha=.3)
-ax[0].set_ylabel("acceleration PSD [(m/s^2)^2/Hz]"); ax[0].legend(fontsize=8)
+d = ref["geometry"]["pivot_pitch"]
+for k in range(6):                              # the centre's bogie-spacing filter, both vehicles
+    ax[1].axvline((2 * k + 1) * V / (2 * d), color="0.6", ls="--", lw=0.8,
+                  label="bogie-spacing filter (2k+1) V/(2d)" if k == 0 else None)
+ax[0].set_ylabel("acceleration PSD [(m/s^2)^2/Hz]"); ax[0].legend(fontsize=8); ax[1].legend(fontsize=8, loc="lower left")
+fig.suptitle(f"floor acceleration PSD, ERRI low track, V = {V * 3.6:.0f} km/h")
 ax[0].set_ylim(1e-7, 1)                        # the nulls go far lower
 print("rms 0.5-30 Hz [m/s^2]   paper:", band_rms(f, P_paper, (0.5, 30)).round(3),
       "  with bogies:", band_rms(f, P_bogie, (0.5, 30)).round(3))'''),
-("md", "## Sensitivity to the primary stiffness\n\nEvery parameter may be an array, so a sweep of `kp` is one call."),
+("md", "## Sensitivity to the primary stiffness\n\nEvery parameter may be an array, so a sweep of `kp` is one call. The centre need not move monotonically with `kp`: the bogie bounce (about 15 Hz with the reference `kp`) moves past the centre's bogie-spacing nulls and the carbody floor modes as `kp` changes."),
 ("code", '''kp = bog["primary"]["kp"] * np.array([0.25, 1.0, 4.0])
 P = track_psd(bogies.frf(f, kp=kp), f, Sz, bogies.INPUT_POSITIONS, V)     # (3 kp, 3 points, n_f)
 for i, k in enumerate(kp):

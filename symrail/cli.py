@@ -26,14 +26,19 @@ def _model_files(paths, folder):
 def cmd_generate(args):
     from .codegen import generate_source, load_model, model_sources, write_module
     from .staleness import compare
-    from .loader import generated_for, models_dir
-    stale = []
+    from .loader import generated_for, is_packaged, models_dir
+    stale, checked = [], []
     try:
         folder = models_dir(args.models_dir).resolve()
     except FileNotFoundError:
         if not args.models:
             raise
         folder = None                    # model files given by path, no models/ folder
+    if (folder is not None and is_packaged(folder) and not args.check and not args.out
+            and not args.models):
+        raise ValueError(f"{str(folder)!r} holds the installed package's copies of the "
+                         f"models; symrail generate will not rewrite them: pass --out DIR, "
+                         f"or run it in a folder with its own models/")
     for path in _model_files(args.models, folder):
         model, module = load_model(path)
         # a model of the models folder goes to generated/ beside it; others to ./generated
@@ -53,6 +58,7 @@ def cmd_generate(args):
                 stale.append(f"{target} {why}")
             elif why != "up to date":
                 print(f"{target}: {why}")
+            checked.append(target)
             continue
         write_module(text, target)
         print(f"wrote {target} ({len(model.dofs)} dofs, {len(text.splitlines())} lines)")
@@ -63,7 +69,9 @@ def cmd_generate(args):
             print(f"symrail generate --check: {len(stale)} stale module(s); run "
                   f"`symrail generate`", file=sys.stderr)
             return 1
-        print("symrail generate --check: generated modules are up to date")
+        where = sorted({str(p.parent) for p in checked})
+        print(f"symrail generate --check: {len(checked)} generated module(s) up to date in "
+              f"{', '.join(where)}: {', '.join(p.stem for p in checked)}")
     return 0
 
 

@@ -415,8 +415,8 @@ def figure(result: DesignResult):
             ax2.annotate(f"c = {c_sel[i]:.3g}", (x[i], y[i]), fontsize=7, ha=ha,
                          textcoords="offset points", xytext=offset)
     ax2.plot(*np.transpose(best), ls="none", marker="*", color="r", mec="k", mew=0.6, ms=13,
-             zorder=5, clip_on=False, label=f"grid c = {c_sel[i_best]:.3g} N s/m\n(nearest the optimum "
-             f"c = {opt['c']:.3g})")
+             zorder=5, clip_on=False,
+             label=f"grid c = {c_sel[i_best]:.3g} N s/m\n(nearest the optimum c = {opt['c']:.3g})")
     ax2.set_xlabel(f"Wb rms {LOW_BAND[0]}-{LOW_BAND[1]} Hz [m/s$^2$]")
     ax2.set_ylabel(f"Wb rms {HIGH_BAND[0]:g}-{HIGH_BAND[1]:g} Hz [m/s$^2$]")
     title = f"trade-off along c: Wb-weighted rms by band\n({where})"

@@ -14,8 +14,8 @@ import importlib.util
 import sys
 from pathlib import Path
 
-__all__ = ["checkout", "generated_dir", "generated_for", "import_generated", "models_dir",
-           "find_model", "find_generated", "vehicle_models_dir"]
+__all__ = ["checkout", "generated_dir", "generated_for", "import_generated", "is_packaged",
+           "models_dir", "find_model", "find_generated", "vehicle_models_dir"]
 
 VEHICLE_TOML = "reference-vehicle.toml"
 
@@ -42,6 +42,12 @@ def _folders(kind: str, directory=None) -> list:
     elif root is None and (_PACKAGED / f"_{kind}").is_dir():
         out.append(_PACKAGED / f"_{kind}")              # a wheel's copies
     return out
+
+
+def is_packaged(folder) -> bool:
+    """True for a wheel's read-only copies (``symrail/_models``, ``symrail/_generated``)."""
+    f = Path(folder).resolve()
+    return f.parent == _PACKAGED and f.name in ("_models", "_generated")
 
 
 def generated_for(models_folder) -> Path:
@@ -100,10 +106,10 @@ def _find(kind: str, name, directory=None) -> Path:
     if len(path.parts) > 1:                                  # a path
         if path.is_file():
             return path
-        root = checkout()
-        if directory is None and not path.is_absolute() and root is not None \
-                and (root / path).is_file():
-            return root / path                              # "models/x.py" of the checkout
+        if directory is None and not path.is_absolute() and path.parts[0] == kind:
+            for folder in folders[1:]:                      # "models/x.py" of the checkout
+                if (folder / Path(*path.parts[1:])).is_file():   # or of a wheel's copies
+                    return folder / Path(*path.parts[1:])
         stem = path.name[:-3] if path.name.endswith(".py") else path.name
     else:                                                    # a name, or NAME.py
         for folder in folders:

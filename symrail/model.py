@@ -188,8 +188,8 @@ class Model:
             what = ("a modal coordinate, not a point" if tail in body.table.names
                     else "not a point")
             raise ModelError(f"{type(item).__name__} {item.name!r}: {arg}={terminal!r}: "
-                             f"{tail!r} is {what} of ModalBody {head!r}; its points are "
-                             f"{_listing(body.points())}")
+                             f"{tail!r} is {what} of {type(body).__name__} {head!r}; its "
+                             f"points are {_listing(body.points())}")
 
     def _check_symbols(self, params):
         """Dofs, inputs and parameters must stay distinct sympy symbols ('.' becomes '_')."""
@@ -207,8 +207,9 @@ class Model:
 
     def _check_body(self, body, used):
         attached = [p for p in body.points() if f"{body.name}.{p}" in used]
+        kind = type(body).__name__
         if not attached:
-            raise ModelError(f"ModalBody {body.name!r} of model {self.name!r} is not connected "
+            raise ModelError(f"{kind} {body.name!r} of model {self.name!r} is not connected "
                              f"to anything: no element is attached to any of its points "
                              f"{_listing(body.points())}")
         t = body.table
@@ -216,14 +217,14 @@ class Model:
         for i in rigid:
             if all(body.phi(p)[t.names[i]] == 0.0 for p in attached):
                 raise ModelError(
-                    f"ModalBody {body.name!r}: rigid mode {t.names[i]!r} has zero shape at "
+                    f"{kind} {body.name!r}: rigid mode {t.names[i]!r} has zero shape at "
                     f"every attached point ({_listing(attached)}), so nothing holds it: a "
                     f"free-floating dof with no stiffness or damping attached")
         shapes = np.array([[t.phi(p)[i] for i in rigid] for p in attached]).reshape(
             len(attached), len(rigid))
         if rigid and np.linalg.matrix_rank(shapes) < len(rigid):
             raise ModelError(
-                f"ModalBody {body.name!r}: its rigid modes {[t.names[i] for i in rigid]} are "
+                f"{kind} {body.name!r}: its rigid modes {[t.names[i] for i in rigid]} are "
                 f"held at only {len(attached)} point(s) ({_listing(attached)}); some "
                 f"combination of them moves none of those points, so it floats freely "
                 f"(e.g. a body on one suspension point pitches about it); attach it at "

@@ -59,19 +59,36 @@ def _psd_values(func, input_psd, f):
     return s
 
 
-def input_delays(positions, speed) -> np.ndarray:
+def input_delays(positions, speed, inputs=None) -> np.ndarray:
     """[s] delay of each input behind the leading (front-most) one, ``(x_lead - x_i) / V``.
 
     Parameters
     ----------
     positions : sequence of float or dict
         [m] x of each input along the vehicle, positive to the front, in the order of
-        the model's inputs (``INPUTS``); a dict is taken in its own order, which must be
-        that order: a generated module's ``INPUT_POSITIONS`` is.
+        the model's inputs (``INPUTS``); a dict without ``inputs`` is taken in its own
+        order, which must be that order (a generated module's ``INPUT_POSITIONS`` is).
     speed : float
         [m/s] train speed V, > 0.
+    inputs : sequence of str, optional
+        The inputs' names in order (e.g. ``module.INPUTS``): a dict of positions is then
+        read by name, and a sequence must have one value per name.
     """
     v = _speed("input_delays", speed)
+    if inputs is not None:
+        names = [inputs] if isinstance(inputs, str) else list(inputs)
+        if isinstance(positions, dict):
+            missing = [n for n in names if n not in positions]
+            extra = [k for k in positions if k not in names]
+            if missing or extra:
+                raise ValueError(f"input_delays: positions name {list(positions)}, the "
+                                 f"inputs are {names}" + (f"; missing {missing}" if missing
+                                                          else "")
+                                 + (f"; unknown {extra}" if extra else ""))
+            positions = {n: positions[n] for n in names}
+        elif np.ndim(positions) != 1 or len(positions) != len(names):
+            raise ValueError(f"input_delays: {np.size(positions)} position(s) for the "
+                             f"{len(names)} inputs {names}")
     if isinstance(positions, dict):
         missing = [k for k, x in positions.items() if x is None]
         if missing:
@@ -89,7 +106,7 @@ def input_delays(positions, speed) -> np.ndarray:
     return (x.max() - x) / v
 
 
-def track_response(H, f_hz, positions, speed):
+def track_response(H, f_hz, positions, speed, inputs=None):
     """Frequency response to the track at the leading input, every input delayed.
 
     Parameters
@@ -102,6 +119,8 @@ def track_response(H, f_hz, positions, speed):
         [m] x of each input (see :func:`input_delays`), ``n_in`` values.
     speed : float
         [m/s] train speed V, > 0.
+    inputs : sequence of str, optional
+        Names of H's inputs in order: positions given as a dict are matched by name.
 
     Returns
     -------
@@ -109,20 +128,21 @@ def track_response(H, f_hz, positions, speed):
         ``G = sum_i H_i exp(-j 2 pi f tau_i)``, shape ``(*batch, n_out, n_f)``.
     """
     f = frequencies("track_response", f_hz, one_d=True)
-    tau = input_delays(positions, speed)
+    tau = input_delays(positions, speed, inputs)
     H = _frf("track_response", H, f, n_in=tau.size)
     return np.einsum("...if,if->...f", H, np.exp(-2j * np.pi * tau[:, None] * f[None, :]))
 
 
-def track_psd(H, f_hz, input_psd, positions, speed):
+def track_psd(H, f_hz, input_psd, positions, speed, inputs=None):
     """One-sided output PSD ``|G|^2 S_z`` of :func:`track_response` for a one-sided
-    temporal track PSD ``S_z`` [m^2/Hz] on ``f_hz`` (e.g. :func:`symrail.track.temporal_psd`).
+    temporal track PSD ``S_z`` [m^2/Hz] on ``f_hz`` (e.g. :func:`symrail.track.temporal_psd`);
+    ``inputs`` as in :func:`track_response`.
 
     Returns shape ``(*batch, n_out, n_f)`` (for accelerations [(m/s^2)^2/Hz]).
     """
     f = frequencies("track_psd", f_hz, one_d=True)
     s = _psd_values("track_psd", input_psd, f)
-    return np.abs(track_response(H, f, positions, speed)) ** 2 * s
+    return np.abs(track_response(H, f, positions, speed, inputs)) ** 2 * s
 
 
 def combined_response(H, f_hz, pivot_pitch, speed):
@@ -238,19 +258,21 @@ def combined_frd(H, f_hz, pivot_pitch, speed, outputs, name="track_response"):
     return _frd("combined_frd", H, f_hz, (d / 2, -d / 2), speed, outputs, name, "z_front")
 
 
-def track_frd(H, f_hz, positions, speed, outputs, name="track_response", input_name="z_track"):
+def track_frd(H, f_hz, positions, speed, outputs, name="track_response", input_name="z_track",
+              inputs=None):
     """python-control ``FrequencyResponseData`` from the track at the leading input to the
     outputs, every input delayed (:func:`track_response`); ``H`` of shape
-    ``(n_out, n_in, n_f)``, ``f_hz`` strictly increasing [Hz], one input ``input_name``."""
-    return _frd("track_frd", H, f_hz, positions, speed, outputs, name, input_name)
+    ``(n_out, n_in, n_f)``, ``f_hz`` strictly increasing [Hz], one input ``input_name``;
+    ``inputs`` as in :func:`track_response`."""
+    return _frd("track_frd", H, f_hz, positions, speed, outputs, name, input_name, inputs)
 
 
-def _frd(func, H, f_hz, positions, speed, outputs, name, input_name):
+def _frd(func, H, f_hz, positions, speed, outputs, name, input_name, inputs=None):
     import control
     f = frequencies(func, f_hz, one_d=True)
     if np.any(np.diff(f) <= 0):
         raise ValueError(f"{func}: f_hz must be strictly increasing [Hz]")
-    tau = input_delays(positions, speed)
+    tau = input_delays(positions, speed, inputs)
     H = _frf(func, H, f, n_in=tau.size)
     if H.ndim != 3:
         raise ValueError(f"{func}: H has shape {H.shape}, expected (n_out, {tau.size}, n_f) "
@@ -258,6 +280,6 @@ def _frd(func, H, f_hz, positions, speed, outputs, name, input_name):
     names = [outputs] if isinstance(outputs, str) else list(outputs)
     if len(names) != H.shape[0] or not all(isinstance(n, str) for n in names):
         raise ValueError(f"{func}: outputs={outputs!r}, expected {H.shape[0]} names (str)")
-    G = track_response(H, f, positions, speed)
+    G = track_response(H, f, positions, speed, inputs)
     return control.frd(G[:, None, :], 2.0 * np.pi * f, inputs=[input_name], outputs=names,
                        name=name)

@@ -67,6 +67,8 @@ class Realisation:
         [rad] their random phases (front bogie).
     delay : float or None
         [s] rear delay ``d / V``.
+    speed : float or None
+        [m/s] the speed the realisation was made for.
     """
 
     t: np.ndarray
@@ -76,8 +78,9 @@ class Realisation:
     amplitude: np.ndarray
     phase: np.ndarray
     delay: float | None
+    speed: float | None = None
 
-    def at_positions(self, positions, speed):
+    def at_positions(self, positions, speed=None, inputs=None):
         """[m] the profile met by inputs at ``positions``, shape ``(n_in, N)``: the front
         profile (that of the leading input) delayed by each input's distance behind the
         leading one, ``(x_lead - x_i) / V`` (exact phase shift of every harmonic).
@@ -87,11 +90,22 @@ class Realisation:
         positions : sequence of float or dict
             [m] x of each input, positive to the front (a generated module's
             ``INPUT_POSITIONS``; see :func:`symrail.response.input_delays`).
-        speed : float
-            [m/s] the speed the realisation was made for.
+        speed : float, optional
+            [m/s] the speed the realisation was made for (default: its own); another
+            speed is refused, since the track's spectrum was scaled by it.
+        inputs : sequence of str, optional
+            The inputs' names in order (e.g. ``module.INPUTS``), to read a dict by name.
         """
         from symrail.response import input_delays
-        tau = input_delays(positions, speed)
+        if speed is None:
+            speed = self.speed
+        elif self.speed is not None and not math.isclose(speed, self.speed, rel_tol=1e-9):
+            raise ValueError(f"at_positions: speed={speed!r} m/s, but this realisation was "
+                             f"made for {self.speed!r} m/s; make one at the new speed")
+        if speed is None:
+            raise ValueError("at_positions: pass speed [m/s] (this realisation does not "
+                             "record one)")
+        tau = input_delays(positions, speed, inputs)
         n = self.t.size
         period = n * (self.t[1] - self.t[0])
         k = np.rint(self.f_hz * period).astype(int)
@@ -167,7 +181,7 @@ def track_realisation(spectrum, speed, duration, fs, seed, pivot_pitch=None, ban
 
     z_front = _synth(n, k, amp, phase)
     z_rear = None if tau is None else _synth(n, k, amp, phase - 2.0 * np.pi * f * tau)
-    return Realisation(np.arange(n) / fs, z_front, z_rear, f, amp, phase, tau)
+    return Realisation(np.arange(n) / fs, z_front, z_rear, f, amp, phase, tau, v)
 
 
 def _system(module_or_ss, params):

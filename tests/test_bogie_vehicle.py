@@ -106,6 +106,14 @@ def test_structure_and_input_positions(vehicle):
     # delays behind the leading wheelset: 0, a/V, d/V, (d + a)/V
     np.testing.assert_allclose(input_delays(vehicle.INPUT_POSITIONS, V),
                                [0.0, A / V, D / V, (D + A) / V], rtol=1e-12)
+    # a dict in another order is read by name when the inputs are named
+    reordered = {k: expected[k] for k in ("z_w4", "z_w2", "z_w3", "z_w1")}
+    np.testing.assert_allclose(input_delays(reordered, V, inputs=vehicle.INPUTS),
+                               [0.0, A / V, D / V, (D + A) / V], rtol=1e-12)
+    with pytest.raises(ValueError, match=r"missing \['z_w4'\]"):
+        input_delays({k: expected[k] for k in ("z_w1", "z_w2", "z_w3")}, V, vehicle.INPUTS)
+    with pytest.raises(ValueError, match="3 position"):
+        input_delays([1.0, 2.0, 3.0], V, vehicle.INPUTS)
 
 
 @pytest.mark.parametrize("params", [{}, RANDOM], ids=["defaults", "random"])

@@ -255,7 +255,11 @@ def test_four_wheelset_inputs_from_positions_and_their_steady_state():
     bogies = _generated("bogie_vehicle")
     speed = 62.5
     r = track_realisation("erri-low", speed, 30.0, FS, seed=5)
-    u = r.at_positions(bogies.INPUT_POSITIONS, speed)
+    u = r.at_positions(bogies.INPUT_POSITIONS)                 # the realisation's own speed
+    reordered = dict(reversed(list(bogies.INPUT_POSITIONS.items())))
+    np.testing.assert_array_equal(r.at_positions(reordered, speed, inputs=bogies.INPUTS), u)
+    with pytest.raises(ValueError, match="made for 62.5 m/s"):
+        r.at_positions(bogies.INPUT_POSITIONS, 83.3)
     for row, shift in zip(u, (0, 8, 56, 64)):
         np.testing.assert_allclose(row, np.roll(r.z_front, shift),
                                    atol=1e-10 * np.abs(r.z_front).max())

@@ -1,0 +1,65 @@
+"""A non-editable install (a wheel) carries models/ and generated/ as symrail/_models and
+symrail/_generated (pyproject.toml [tool.setuptools.package-dir]).  Here that layout is
+laid out by hand in a temporary site folder, away from any checkout, and the command line
+and the loader are run against it (.ci/run also installs a real wheel and reproduces)."""
+
+import shutil
+import subprocess
+import tomllib
+
+import pytest
+
+from conftest import PYTHON, REPO, subprocess_env
+
+
+@pytest.fixture(scope="module")
+def site(tmp_path_factory):
+    root = tmp_path_factory.mktemp("site")
+    shutil.copytree(REPO / "symrail", root / "symrail",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(REPO / "models", root / "symrail" / "_models",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(REPO / "generated", root / "symrail" / "_generated",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    return root
+
+
+def run(site, cwd, *args):
+    return subprocess.run([PYTHON, *args], cwd=cwd, env=subprocess_env(PYTHONPATH=str(site)),
+                          capture_output=True, text=True, timeout=300)
+
+
+def test_pyproject_packs_the_two_folders_as_this_layout():
+    cfg = tomllib.loads((REPO / "pyproject.toml").read_text())["tool"]["setuptools"]
+    assert cfg["package-dir"] == {"symrail._models": "models",
+                                  "symrail._generated": "generated"}
+    assert {"symrail", "symrail._models", "symrail._generated"} <= set(cfg["packages"])
+    assert "*.toml" in cfg["package-data"]["symrail._models"]
+
+
+def test_names_and_paths_resolve_to_the_packaged_copies(site, tmp_path):
+    code = (
+        "import symrail\n"
+        "from symrail.codegen import load_model\n"
+        "from symrail import loader\n"
+        "assert loader.checkout() is None\n"
+        "v = symrail.import_generated('generated/bogie_vehicle.py')\n"
+        "assert len(v.DOFS) == 24 and '_generated' in v.__file__\n"
+        "m, _ = load_model('models/paper_vehicle.py')\n"
+        "assert len(m.dofs) == 20\n"
+        "print(loader.vehicle_models_dir())\n")
+    r = run(site, tmp_path, "-c", code)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == str(site / "symrail" / "_models")
+
+
+def test_generate_checks_but_does_not_rewrite_the_packaged_copies(site, tmp_path):
+    r = run(site, tmp_path, "-m", "symrail", "generate", "--check")
+    assert r.returncode == 0, r.stderr
+    assert "4 generated module(s) up to date in" in r.stdout and "_generated" in r.stdout
+    before = (site / "symrail" / "_generated" / "damper.py").stat().st_mtime_ns
+    r = run(site, tmp_path, "-m", "symrail", "generate")
+    assert r.returncode == 2 and "will not rewrite them" in r.stderr
+    assert (site / "symrail" / "_generated" / "damper.py").stat().st_mtime_ns == before
+    r = run(site, tmp_path, "-m", "symrail", "show", "models/bogie_vehicle.py")
+    assert r.returncode == 0 and "24 dofs" in r.stdout, r.stderr
