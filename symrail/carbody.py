@@ -221,4 +221,5 @@ def beam_modal_table(L: float, mass: float, EI: float | None = None, f1: float |
         points=names,
         shapes=np.column_stack(shapes) if names else np.zeros((0, 2 + n_bending)),
         source=f"analytic free-free beam: L={L} m, M={mass} kg, EI={EI:.6g} N m^2",
+        rotations=("pitch",),
     )

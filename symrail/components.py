@@ -375,8 +375,7 @@ class ModalBody(Component):
         params = {}
         t = self.table
         for mode, f, zeta, m in zip(t.names, t.frequencies, t.damping, t.modal_masses):
-            params[f"m_{mode}"] = Parameter(f"m_{self.name}_{mode}", float(m), "kg (kg m^2 if "
-                                            "the shape is a rotation)",
+            params[f"m_{mode}"] = Parameter(f"m_{self.name}_{mode}", float(m), t.mass_unit(mode),
                                             f"modal mass of {self.name} mode {mode}")
             if f > 0:
                 params[f"f_{mode}"] = Parameter(f"f_{self.name}_{mode}", float(f), "Hz",
@@ -454,7 +453,8 @@ class RigidBeam(ModalBody):
                           f"pitch inertia of {self.name} about its centre")
         table = ModalTable(("bounce", "pitch"), (0.0, 0.0), (0.0, 0.0),
                            (pm.default or 1.0, pJ.default or 1.0), tuple(xs),
-                           [[1.0, x] for x in xs.values()], f"rigid beam {self.name}")
+                           [[1.0, x] for x in xs.values()], f"rigid beam {self.name}",
+                           rotations=("pitch",))
         object.__setattr__(self, "table", table)
         super().__post_init__()
         object.__setattr__(self, "_params", {"m_bounce": pm, "m_pitch": pJ})

@@ -162,6 +162,7 @@ def fe_beam_modes(L: float, mass: float | None, EI, *, mass_per_length=None,
         modal_masses=np.einsum("ij,ij->j", vecs, M @ vecs),
         points=names, shapes=shapes,
         source=f"FE Hermite beam: L={L} m, {n_elements} elements, x_cg={x_cg:.3g} m",
+        rotations=("pitch",),
     )
 
 
@@ -311,6 +312,7 @@ def fe_plate_modes(length: float, width: float, thickness: float, E: float, rho:
         points=names_xy + att_names, shapes=shapes,
         source=f"FE Kirchhoff floor plate (Morley): {length} x {width} x {h} m, "
                f"supported on {support}, {n_x} x {n_y} cells",
+        rotations=(),
     )
 
 
@@ -334,4 +336,6 @@ def merge_tables(*tables: ModalTable) -> ModalTable:
         modal_masses=np.concatenate([t.modal_masses for t in tables]),
         points=points, shapes=np.hstack(shapes),
         source=" + ".join(t.source for t in tables),
+        rotations=(None if any(t.rotations is None for t in tables)
+                   else sum((t.rotations for t in tables), ())),
     )

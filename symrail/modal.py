@@ -196,7 +196,19 @@ def _table_from_doc(doc, path, damping, modal_mass):
                                                        f"expected points {sorted(points)}")
         columns.append([_number(phi[p], path, f"{where}.phi.{p}") for p in points])
         names.append(name), freq.append(f), zeta.append(z), mass.append(m)
-    return _build(path, names, freq, zeta, mass, points, np.array(columns).T)
+    table = _build(path, names, freq, zeta, mass, points, np.array(columns).T)
+    x = owner.get("points")
+    if isinstance(x, dict) and all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                                   and math.isfinite(v) for v in x.values()):
+        # the points' x [m] are known: a rigid mode whose shape is x is a rotation (pitch)
+        xs = np.array([float(x[p]) for p in table.points])
+        scale = max(float(np.abs(xs).max()), 1.0)
+        rot = tuple(n for n, f, col in zip(table.names, table.frequencies, table.shapes.T)
+                    if f == 0 and np.any(xs != 0) and np.allclose(col, xs, rtol=0,
+                                                                  atol=1e-9 * scale))
+        table = ModalTable(table.names, table.frequencies, table.damping, table.modal_masses,
+                           table.points, table.shapes, table.source, rot)
+    return table
 
 
 def _read_toml(path, damping, modal_mass):
@@ -430,7 +442,7 @@ def read_modal_table(path, *, format=None, points=None, modes=None, units=None,
         table = _map_points(table, points)
     return ModalTable(table.names, table.frequencies, table.damping,
                       table.modal_masses * (mass * length ** 2), table.points,
-                      table.shapes * length, table.source)
+                      table.shapes * length, table.source, table.rotations)
 
 
 def _mode_records(table):

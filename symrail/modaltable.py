@@ -50,6 +50,10 @@ class ModalTable:
         [m/unit of q] shape values, shape ``(n_points, n_modes)``.
     source : str
         Where the table came from (file name, "analytic beam", ...).
+    rotations : tuple of str or None
+        Modes whose coordinate is a rotation [rad] (modal mass [kg m^2], e.g. a pitch
+        mode with shape x); the others' modal masses are [kg].  None: not known (a
+        file without point positions), and the unit says so.
     """
 
     names: tuple
@@ -59,6 +63,7 @@ class ModalTable:
     points: tuple
     shapes: np.ndarray
     source: str = field(default="")
+    rotations: tuple | None = None
 
     def __post_init__(self):
         names = tuple(str(n) for n in self.names)
@@ -87,6 +92,12 @@ class ModalTable:
                           f"percentages? 2 % is 0.02", UserWarning, stacklevel=level)
         if np.any(mass <= 0):
             raise ValueError(f"ModalTable: modal_masses must be > 0, got {mass}")
+        if self.rotations is not None:
+            rot = tuple(str(r) for r in self.rotations)
+            unknown = sorted(set(rot) - set(names))
+            if unknown:
+                raise ValueError(f"ModalTable: rotations {unknown} are not modes of {names}")
+            object.__setattr__(self, "rotations", rot)
         for attr, val in (("names", names), ("points", points), ("frequencies", freq),
                           ("damping", zeta), ("modal_masses", mass), ("shapes", shapes)):
             if isinstance(val, np.ndarray):
@@ -110,13 +121,23 @@ class ModalTable:
         """A table with points renamed (``{old: new}``) and restricted to ``mapping``."""
         idx = [self.points.index(old) for old in mapping]
         return ModalTable(self.names, self.frequencies, self.damping, self.modal_masses,
-                          tuple(mapping.values()), self.shapes[idx], self.source)
+                          tuple(mapping.values()), self.shapes[idx], self.source,
+                          self.rotations)
 
     def select(self, names) -> "ModalTable":
         """A table with only the modes ``names`` (in that order)."""
         idx = [self.names.index(n) for n in names]
+        rot = None if self.rotations is None else tuple(r for r in self.rotations if r in names)
         return ModalTable(tuple(names), self.frequencies[idx], self.damping[idx],
-                          self.modal_masses[idx], self.points, self.shapes[:, idx], self.source)
+                          self.modal_masses[idx], self.points, self.shapes[:, idx], self.source,
+                          rot)
+
+    def mass_unit(self, mode: str) -> str:
+        """SI unit of ``mode``'s modal mass: "kg", "kg m^2" (a rotation), or a note when the
+        table does not know."""
+        if self.rotations is None:
+            return "kg (kg m^2 if the shape is a rotation)"
+        return "kg m^2" if mode in self.rotations else "kg"
 
     def __eq__(self, other):
         if not isinstance(other, ModalTable):

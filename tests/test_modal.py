@@ -375,3 +375,27 @@ def test_invalid_options(tmp_path):
     ref = random_table()
     assert selected.names == ("m2", "m0") and selected.points == ("rear", "front")
     np.testing.assert_array_equal(selected.shapes, ref.shapes[[2, 0]][:, [2, 0]])
+
+
+def test_rotation_modes_get_kg_m2_where_the_table_knows():
+    # the reference TOML gives the points' x [m]; its pitch mode's shape is x (a rotation
+    # [rad], modal mass J [kg m^2], TOML header), every other mode's coordinate is a length
+    from symrail.carbody import beam_modal_table
+    from symrail.components import ModalBody
+    from symrail.fe import merge_tables
+    ref = read_modal_table(REFERENCE)
+    assert ref.rotations == ("pitch",)
+    body = ModalBody("carbody", table=ref)
+    units = {k: p.unit for k, p in body.parameters().items() if k.startswith("m_")}
+    assert units["m_pitch"] == "kg m^2" and units["m_bounce"] == "kg"
+    assert set(units.values()) == {"kg", "kg m^2"}
+    assert ref.select(["bounce", "bending_1"]).rotations == ()
+    beam = beam_modal_table(L=25.0, mass=4e4, f1=10.0, points={"a": 1.0})
+    assert beam.rotations == ("pitch",)
+    # a table that cannot tell says so in the unit
+    plain = ModalTable(("m1",), (0.0,), (0.0,), (1.0,), ("p",), [[2.0]])
+    assert plain.rotations is None and "if the shape is a rotation" in plain.mass_unit("m1")
+    assert merge_tables(plain.with_points({"p": "a"}), beam.select(["bending_1"])).rotations \
+        is None
+    with pytest.raises(ValueError, match="not modes"):
+        ModalTable(("m1",), (0.0,), (0.0,), (1.0,), ("p",), [[2.0]], rotations=("pitch",))
