@@ -232,3 +232,28 @@ def test_track_frd_is_the_delayed_sum_as_a_python_control_object(vehicle):
     tau = np.array([0.0, A, D, D + A]) / V
     G = np.einsum("oif,if->of", vehicle.frf(f), np.exp(-2j * np.pi * tau[:, None] * f))
     np.testing.assert_allclose(frd.frdata[:, 0, :], G, rtol=0, atol=1e-12 * np.abs(G).max())
+
+
+def test_readme_rms_numbers_match_the_hand_models():
+    # README "Beyond the paper": floor rms over 0.5-30 Hz at 300 km/h on ERRI low, paper
+    # vehicle then bogie vehicle; checked against the two hand assemblies (this file and
+    # tests/test_vehicle_by_hand.py), the delays written here and the ERRI formula of the
+    # TOML's [track], on 0.5-30 Hz (3000 points, trapezoid)
+    import re
+
+    from test_vehicle_by_hand import hand_frf as paper_hand_frf
+    text = (MODELS.parent / "README.md").read_text()
+    m = re.search(r"drops from ([\d.]+) / ([\d.]+) / ([\d.]+) m/s\^2.*?to ([\d.]+) / ([\d.]+) / "
+                  r"([\d.]+) m/s\^2", text, re.S)
+    stated = np.array([float(x) for x in m.groups()]).reshape(2, 3)
+    f = np.linspace(0.5, 30.0, 3000)
+    t = REF["track"]
+    om = 2 * np.pi * f / V
+    S = 2 * np.pi / V * t["A_v_low"] * t["Omega_c"] ** 2 / (
+        (om ** 2 + t["Omega_r"] ** 2) * (om ** 2 + t["Omega_c"] ** 2))
+    Hp = paper_hand_frf(f)
+    Gp = Hp[:, 0] + Hp[:, 1] * np.exp(-2j * np.pi * f * D / V)
+    tau = np.array([0.0, A, D, D + A]) / V
+    Gb = np.einsum("oif,if->of", hand_frf(f), np.exp(-2j * np.pi * tau[:, None] * f))
+    rms = np.sqrt(np.trapezoid(np.abs(np.array([Gp, Gb])) ** 2 * S, f, axis=-1))
+    np.testing.assert_allclose(rms, stated, atol=0.006)       # stated to 2 decimals
