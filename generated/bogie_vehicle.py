@@ -3,7 +3,7 @@
 # model-sha256: da52448f6727fc4026650f1b0ae26a04af439267b64c8d3b4ad9c654ebadcc6e
 # sources: bogie_vehicle.py reference-vehicle.toml bogie-vehicle.toml
 # sources-sha256: 474389f40a56cb9d0012e063e2f72d8c61ff0de1459bc64ad110bfe540408052
-# body-sha256: f083279a3b21eb5630b800f17ff5351317c113f7965430173cc7cca091b937d3
+# body-sha256: b3154cebe6ffa04d09c6e3d65e64c49d51b44f966968f0cfc3a18a44b9a1e3e3
 # ---- body ----
 """bogie_vehicle: in-plane carbody on two bogie frames with primary and secondary suspensions, four wheelset inputs
 
@@ -504,8 +504,11 @@ _RATIOS = frozenset(n for n, u in UNITS.items()       # modal damping ratios [-]
 def _ratio_warning(name, v):
     import sys
     import warnings
-    frame, level = sys._getframe(0), 1          # warn at the first line outside this file
-    while frame.f_back is not None and frame.f_back.f_code.co_filename == frame.f_code.co_filename:
+    # warn at the user's line: the first frame outside this file and the symrail package
+    here, frame, level = sys._getframe(0).f_code.co_filename, sys._getframe(0), 1
+    while frame.f_back is not None and (
+            frame.f_back.f_code.co_filename == here
+            or frame.f_back.f_globals.get("__name__", "").split(".")[0] == "symrail"):
         frame, level = frame.f_back, level + 1
     warnings.warn(f"{MODEL}: parameter {name!r} [-] is a damping ratio and got {v!r} > 1 "
                   f"(more than critical); a percentage? 2 % is 0.02", UserWarning,

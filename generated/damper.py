@@ -3,7 +3,7 @@
 # model-sha256: 1c771e13d036c1e369b937e2db432f69c9db235a80180e89d27e6ef50c8d432f
 # sources: damper.py reference-vehicle.toml
 # sources-sha256: d1a77c108a24a872b8eef5aae99b501df288ee9d20561190f9abec8c411b47e5
-# body-sha256: d5edbe7204546235da019bd81db3a6efd57db9cb1c78ecf732e9d56dc76f5f7f
+# body-sha256: 7216745670c19cd162d254808a52532e4bda33948d86a0c2eb95399ddb22d1de
 # ---- body ----
 """damper: 1 hydraulic damper(s) and 0 coil spring(s) between a blocked carbody and a driven bogie
 
@@ -209,8 +209,11 @@ _RATIOS = frozenset(n for n, u in UNITS.items()       # modal damping ratios [-]
 def _ratio_warning(name, v):
     import sys
     import warnings
-    frame, level = sys._getframe(0), 1          # warn at the first line outside this file
-    while frame.f_back is not None and frame.f_back.f_code.co_filename == frame.f_code.co_filename:
+    # warn at the user's line: the first frame outside this file and the symrail package
+    here, frame, level = sys._getframe(0).f_code.co_filename, sys._getframe(0), 1
+    while frame.f_back is not None and (
+            frame.f_back.f_code.co_filename == here
+            or frame.f_back.f_globals.get("__name__", "").split(".")[0] == "symrail"):
         frame, level = frame.f_back, level + 1
     warnings.warn(f"{MODEL}: parameter {name!r} [-] is a damping ratio and got {v!r} > 1 "
                   f"(more than critical); a percentage? 2 % is 0.02", UserWarning,

@@ -3,7 +3,7 @@
 # model-sha256: 72f78205e258688383d9276391abfe676d880741f5f0bf89ac3ad14fe2eb6159
 # sources: paper_vehicle.py reference-vehicle.toml
 # sources-sha256: c44f6470ff00e12bd85c226a19039fe71bcc2297bb5c8221cbe2265d1e878089
-# body-sha256: 7d697331537b11cbba9732693c91f60b795b63209024ba627702c78297901c34
+# body-sha256: 82fbfc7104189cdc55421c26d3b2bb7ebfb6cec8ebe7f8d3a54974a72d9b9146
 # ---- body ----
 """paper_vehicle: in-plane carbody on front and rear secondary suspensions
 
@@ -452,8 +452,11 @@ _RATIOS = frozenset(n for n, u in UNITS.items()       # modal damping ratios [-]
 def _ratio_warning(name, v):
     import sys
     import warnings
-    frame, level = sys._getframe(0), 1          # warn at the first line outside this file
-    while frame.f_back is not None and frame.f_back.f_code.co_filename == frame.f_code.co_filename:
+    # warn at the user's line: the first frame outside this file and the symrail package
+    here, frame, level = sys._getframe(0).f_code.co_filename, sys._getframe(0), 1
+    while frame.f_back is not None and (
+            frame.f_back.f_code.co_filename == here
+            or frame.f_back.f_globals.get("__name__", "").split(".")[0] == "symrail"):
         frame, level = frame.f_back, level + 1
     warnings.warn(f"{MODEL}: parameter {name!r} [-] is a damping ratio and got {v!r} > 1 "
                   f"(more than critical); a percentage? 2 % is 0.02", UserWarning,

@@ -3,7 +3,7 @@
 # model-sha256: badf1380da7a0a50a4cb1facd34304f5c31e7d71a132c98b12f14860e2f71faf
 # sources: secondary_suspension.py reference-vehicle.toml
 # sources-sha256: aca79501eb497e81bba329ad1d6e28d0a0a363e0c82ce10c8c453fb0d5c006a2
-# body-sha256: 640a9170d8edad1e4c4c76ec101745558686387b12da7c0c3335d252d9283367
+# body-sha256: f4335bebf904b54cfb7e532bfc7c2ecd404aea5cb4f455eff6ac6eb79fa3e123
 # ---- body ----
 """secondary_suspension: 2 hydraulic damper(s) and 4 coil spring(s) between a blocked carbody and a driven bogie
 
@@ -290,8 +290,11 @@ _RATIOS = frozenset(n for n, u in UNITS.items()       # modal damping ratios [-]
 def _ratio_warning(name, v):
     import sys
     import warnings
-    frame, level = sys._getframe(0), 1          # warn at the first line outside this file
-    while frame.f_back is not None and frame.f_back.f_code.co_filename == frame.f_code.co_filename:
+    # warn at the user's line: the first frame outside this file and the symrail package
+    here, frame, level = sys._getframe(0).f_code.co_filename, sys._getframe(0), 1
+    while frame.f_back is not None and (
+            frame.f_back.f_code.co_filename == here
+            or frame.f_back.f_globals.get("__name__", "").split(".")[0] == "symrail"):
         frame, level = frame.f_back, level + 1
     warnings.warn(f"{MODEL}: parameter {name!r} [-] is a damping ratio and got {v!r} > 1 "
                   f"(more than critical); a percentage? 2 % is 0.02", UserWarning,

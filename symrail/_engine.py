@@ -125,8 +125,11 @@ _RATIOS = frozenset(n for n, u in UNITS.items()       # modal damping ratios [-]
 def _ratio_warning(name, v):
     import sys
     import warnings
-    frame, level = sys._getframe(0), 1          # warn at the first line outside this file
-    while frame.f_back is not None and frame.f_back.f_code.co_filename == frame.f_code.co_filename:
+    # warn at the user's line: the first frame outside this file and the symrail package
+    here, frame, level = sys._getframe(0).f_code.co_filename, sys._getframe(0), 1
+    while frame.f_back is not None and (
+            frame.f_back.f_code.co_filename == here
+            or frame.f_back.f_globals.get("__name__", "").split(".")[0] == "symrail"):
         frame, level = frame.f_back, level + 1
     warnings.warn(f"{MODEL}: parameter {name!r} [-] is a damping ratio and got {v!r} > 1 "
                   f"(more than critical); a percentage? 2 % is 0.02", UserWarning,

@@ -12,10 +12,12 @@ from pathlib import Path
 __all__ = ["main"]
 
 
-def _model_files(paths, folder):
+def _model_files(paths, folder, models_dir_arg=None):
     if paths:
-        return [folder / f"{p}.py" if (folder and Path(p).suffix == "" and len(Path(p).parts) == 1
-                                       and not Path(p).is_file()) else Path(p) for p in paths]
+        from .loader import find_model
+        # a name (or NAME.py) is looked up in --models-dir alone when it is given, else in
+        # ./models, then the checkout's or a wheel's (symrail.loader)
+        return [Path(p) if Path(p).is_file() else find_model(p, models_dir_arg) for p in paths]
     files = sorted(p for p in folder.glob("*.py") if not p.name.startswith("_"))
     if not files:
         raise FileNotFoundError(f"no model files (*.py) in {str(folder)!r}; pass model files "
@@ -34,20 +36,24 @@ def cmd_generate(args):
         if not args.models:
             raise
         folder = None                    # model files given by path, no models/ folder
-    if (folder is not None and is_packaged(folder) and not args.check and not args.out
-            and not args.models):
-        raise ValueError(f"{str(folder)!r} holds the installed package's copies of the "
-                         f"models; symrail generate will not rewrite them: pass --out DIR, "
-                         f"or run it in a folder with its own models/")
-    for path in _model_files(args.models, folder):
+    from .loader import _folders
+    searched = {f.resolve() for f in _folders("models", args.models_dir) if f.is_dir()}
+    if folder is not None:
+        searched.add(folder)
+    for path in _model_files(args.models, folder, args.models_dir):
+        if is_packaged(path.parent) and not args.check and not args.out:
+            raise ValueError(f"{str(path)!r} is the installed package's copy of a model; "
+                             f"symrail generate will not rewrite its generated module: pass "
+                             f"--out DIR, or run it in a folder with its own models/")
         model, module = load_model(path)
-        # a model of the models folder goes to generated/ beside it; others to ./generated
-        inside = folder is not None and path.resolve().parent == folder
-        out = Path(args.out) if args.out else (generated_for(folder) if inside
+        # a model of a models folder (./models, --models-dir, the checkout's, a wheel's)
+        # goes to generated/ beside it; a model file elsewhere to ./generated
+        home = path.resolve().parent
+        inside = home in searched
+        out = Path(args.out) if args.out else (generated_for(home) if inside
                                                else Path("generated"))
         # a wheel's copies (symrail/_models) were generated from the checkout's models/
-        label = "models" if folder is not None and folder.name == "_models" else \
-            (folder.name if folder is not None else "")
+        label = "models" if home.name == "_models" else home.name
         source = f"{label}/{path.name}" if inside else str(path)
         text = generate_source(model, source=source, source_files=model_sources(module))
         target = out / f"{path.stem}.py"
@@ -138,8 +144,9 @@ def _readable(system):
                     coef = coef.xreplace({f: sp.Float(f, 10) for f in coef.atoms(sp.Float)})
                     name = names[j + side * len(system.dofs)] + "'" * k
                     negative = coef.could_extract_minus_sign()
-                    text = sp.sstr(-coef if negative else coef)
-                    if isinstance(coef, sp.Add) and not negative:
+                    mag = -coef if negative else coef
+                    text = sp.sstr(mag)
+                    if isinstance(mag, sp.Add):
                         text = f"({text})"
                     terms.append(("- " if negative else "+ ")
                                  + (name if text == "1" else f"{text}*{name}"))

@@ -4,7 +4,9 @@ The comfort index of a parameter set is the **worst** (largest) value over
 the vehicle's outputs (the three floor points) of a comfort measure of the
 one-sided floor acceleration PSD ``S_a = |H_front + H_rear e^{-j w d/V}|^2
 S_z`` (:func:`symrail.response.psd_response`, ``S_z`` the one-sided
-temporal track PSD of :func:`symrail.track.temporal_psd`):
+temporal track PSD of :func:`symrail.track.temporal_psd`; with ``pivot_pitch=None``
+any number of inputs delayed by their ``INPUT_POSITIONS``,
+:func:`symrail.response.track_psd`):
 
 - ``"Wb_rms"``: Wb-weighted rms [m/s^2] from 0.5 Hz to the top of the frequency grid
   (ISO 2631-1's 0.5-80 Hz cut to the model's band; :func:`symrail.comfort.weighted_rms`);

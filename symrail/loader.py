@@ -61,14 +61,15 @@ def generated_for(models_folder) -> Path:
 
 def generated_dir(directory=None) -> Path:
     """The folder of generated modules: ``directory``, else ``./generated``, else the
-    ``generated/`` folder of the checkout."""
+    checkout's ``generated/``, else a wheel's ``symrail/_generated``."""
     folders = _folders("generated", directory)
     return next((p for p in folders if p.is_dir()), folders[-1])
 
 
 def models_dir(directory=None) -> Path:
     """The folder of model files: ``directory``, else ``./models``, else the checkout's
-    ``models/``, so that the command line works from any folder.
+    ``models/``, else a wheel's ``symrail/_models``, so that the command line works from
+    any folder.
 
     Raises
     ------
@@ -88,7 +89,8 @@ def models_dir(directory=None) -> Path:
 
 def vehicle_models_dir(directory=None) -> Path:
     """The models folder holding ``reference-vehicle.toml``: ``directory``, else the first
-    of ``./models`` and the checkout's ``models/`` that has it."""
+    of ``./models``, the checkout's ``models/`` and a wheel's ``symrail/_models`` that has
+    it."""
     folders = _folders("models", directory)
     for folder in folders:
         if (folder / VEHICLE_TOML).is_file():
@@ -103,7 +105,7 @@ def _find(kind: str, name, directory=None) -> Path:
     path = Path(text)
     folders = _folders(kind, directory)
     stem = text[:-3] if text.endswith(".py") else text      # "my.v2" is a name, not a path
-    if len(path.parts) > 1:                                  # a path
+    if len(path.parts) > 1 or "/" in text or "\\" in text:   # a path (also "./x.py")
         if path.is_file():
             return path
         if directory is None and not path.is_absolute() and path.parts[0] == kind:
@@ -130,14 +132,17 @@ def _find(kind: str, name, directory=None) -> Path:
 
 
 def find_model(name, directory=None) -> Path:
-    """The model file for ``name``: a path, or a bare name looked up in ``./models`` then
-    in the checkout's ``models/`` (or in ``directory`` alone)."""
+    """The model file for ``name``: a path (``models/X.py`` also in the checkout or a
+    wheel), or a name (or ``NAME.py``) looked up in ``./models``, then the checkout's
+    ``models/`` or a wheel's ``symrail/_models`` (or in ``directory`` alone)."""
     return _find("models", name, directory)
 
 
 def find_generated(name, directory=None) -> Path:
-    """The generated module for ``name``: a path, or a bare name looked up in
-    ``./generated`` then in the checkout's ``generated/`` (or in ``directory`` alone)."""
+    """The generated module for ``name``: a path (``generated/X.py`` also in the checkout
+    or a wheel), or a name (or ``NAME.py``) looked up in ``./generated``, then the
+    checkout's ``generated/`` or a wheel's ``symrail/_generated`` (or in ``directory``
+    alone)."""
     return _find("generated", name, directory)
 
 

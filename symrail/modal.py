@@ -200,14 +200,7 @@ def _table_from_doc(doc, path, damping, modal_mass):
     x = owner.get("points")
     if isinstance(x, dict) and all(isinstance(v, (int, float)) and not isinstance(v, bool)
                                    and math.isfinite(v) for v in x.values()):
-        # the points' x [m] are known: a rigid mode whose shape is x is a rotation (pitch)
-        xs = np.array([float(x[p]) for p in table.points])
-        scale = max(float(np.abs(xs).max()), 1.0)
-        rot = tuple(n for n, f, col in zip(table.names, table.frequencies, table.shapes.T)
-                    if f == 0 and np.any(xs != 0) and np.allclose(col, xs, rtol=0,
-                                                                  atol=1e-9 * scale))
-        table = ModalTable(table.names, table.frequencies, table.damping, table.modal_masses,
-                           table.points, table.shapes, table.source, rot)
+        table = _with_rotations(table, np.array([float(x[p]) for p in table.points]))
     return table
 
 
@@ -221,6 +214,27 @@ def _read_toml(path, damping, modal_mass):
     except tomllib.TOMLDecodeError as exc:
         raise ModalFileError(path, "TOML syntax", str(exc)) from None
     return _table_from_doc(doc, path, damping, modal_mass)
+
+
+def _with_rotations(table, xs):
+    """The points' x [m] are known: a rigid mode whose shape is proportional to x is a
+    rotation (pitch, modal mass [kg m^2]), a constant one a translation; elastic modes'
+    coordinates are lengths (the vehicle TOML's convention).  A rigid mode that is neither
+    (a mix) leaves the units unknown (``rotations=None``)."""
+    rot = []
+    for name, f, col in zip(table.names, table.frequencies, table.shapes.T):
+        if f > 0:
+            continue
+        scale = max(float(np.abs(col).max()), 1e-300)
+        if np.allclose(col, col[0], rtol=0, atol=1e-9 * scale):
+            continue                                      # bounce: a translation
+        c = float(col @ xs) / float(xs @ xs) if np.any(xs) else 0.0
+        if c != 0.0 and np.allclose(col, c * xs, rtol=0, atol=1e-9 * scale):
+            rot.append(name)                              # pitch: proportional to x
+        else:
+            return table                                  # a mix: cannot tell
+    return ModalTable(table.names, table.frequencies, table.damping, table.modal_masses,
+                      table.points, table.shapes, table.source, tuple(rot))
 
 
 def _no_duplicates(pairs):

@@ -146,7 +146,8 @@ class ModalTable:
                 and np.array_equal(self.frequencies, other.frequencies)
                 and np.array_equal(self.damping, other.damping)
                 and np.array_equal(self.modal_masses, other.modal_masses)
-                and np.array_equal(self.shapes, other.shapes))
+                and np.array_equal(self.shapes, other.shapes))   # the numbers; not the
+                                                                  # rotations' unit note
 
     __hash__ = None
 

@@ -130,6 +130,11 @@ def track_response(H, f_hz, positions, speed, inputs=None):
     f = frequencies("track_response", f_hz, one_d=True)
     tau = input_delays(positions, speed, inputs)
     H = _frf("track_response", H, f, n_in=tau.size)
+    return _delayed_sum(H, f, tau)
+
+
+def _delayed_sum(H, f, tau):
+    """``sum_i H_i exp(-j 2 pi f tau_i)`` over the input axis (-2) of ``H``."""
     return np.einsum("...if,if->...f", H, np.exp(-2j * np.pi * tau[:, None] * f[None, :]))
 
 
@@ -280,6 +285,6 @@ def _frd(func, H, f_hz, positions, speed, outputs, name, input_name, inputs=None
     names = [outputs] if isinstance(outputs, str) else list(outputs)
     if len(names) != H.shape[0] or not all(isinstance(n, str) for n in names):
         raise ValueError(f"{func}: outputs={outputs!r}, expected {H.shape[0]} names (str)")
-    G = track_response(H, f, positions, speed, inputs)
+    G = _delayed_sum(H, f, tau)
     return control.frd(G[:, None, :], 2.0 * np.pi * f, inputs=[input_name], outputs=names,
                        name=name)

@@ -298,6 +298,7 @@ def simulate(module_or_ss, t, z_front, z_rear, oversample=4, **params):
         (accelerations [m/s^2]).
     """
     sys = _system(module_or_ss, params)
+    _time_axis("simulate", t, oversample)
     if sys.ninputs != 2:
         raise ValueError(f"simulate: the system has {sys.ninputs} inputs, expected 2 "
                          "(z_front, z_rear); use simulate_inputs for any number")
@@ -315,6 +316,7 @@ def simulate_inputs(module_or_ss, t, u, oversample=4, **params):
     one row per input in the model's input order (e.g. ``Realisation.at_positions(
     module.INPUT_POSITIONS, speed)``).  Returns ``(n_out, n_t)``."""
     sys = _system(module_or_ss, params)
+    _time_axis("simulate_inputs", t, oversample)
     try:
         rows = np.asarray(u, dtype=float)
     except (TypeError, ValueError):
@@ -327,7 +329,8 @@ def simulate_inputs(module_or_ss, t, u, oversample=4, **params):
     return _simulate("simulate_inputs", sys, t, list(zip(names, rows)), oversample)
 
 
-def _simulate(func, sys, t, named_inputs, oversample):
+def _time_axis(func, t, oversample):
+    """The checked sample times (uniform, increasing) and the oversampling factor."""
     if isinstance(oversample, bool) or not isinstance(oversample, (int, np.integer)) \
             or oversample < 1:
         raise ValueError(f"{func}: oversample={oversample!r}, expected an integer >= 1")
@@ -338,6 +341,11 @@ def _simulate(func, sys, t, named_inputs, oversample):
     dt = np.diff(tt)
     if dt[0] <= 0 or np.max(np.abs(dt - dt[0])) > 1e-9 * max(abs(tt[-1]), dt[0]):
         raise ValueError(f"{func}: t must be uniformly spaced and increasing [s]")
+    return tt, int(oversample)
+
+
+def _simulate(func, sys, t, named_inputs, oversample):
+    tt, m = _time_axis(func, t, oversample)
     u = []
     for name, z in named_inputs:
         arr = np.asarray(z, dtype=float)
@@ -346,7 +354,6 @@ def _simulate(func, sys, t, named_inputs, oversample):
                              f"{tt.shape}, got shape {arr.shape}")
         u.append(arr)
     u = np.column_stack(u)
-    m = int(oversample)
     if m > 1:
         u = scipy.signal.resample_poly(u, m, 1, axis=0, padtype="line",
                                        window=_interpolator(m))[: (tt.size - 1) * m + 1]

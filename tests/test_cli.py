@@ -227,3 +227,31 @@ def test_optimize_grid_ranges_speed_and_track_options(tmp_path):
     assert r.returncode == 2 and "erri-high" in r.stderr
     r = run("optimize", "--kb-range", "2", "1", "--out", str(tmp_path))
     assert r.returncode == 2 and "LO < HI" in r.stderr
+
+
+def test_show_parenthesises_a_negative_sum(tmp_path):
+    # two springs in parallel between masses a and b: the row of a reads
+    # m_a a'' + (k_s1 + k_s2) a - (k_s1 + k_s2) b = 0 (Newton, by hand)
+    (tmp_path / "pair.py").write_text(
+        "from symrail.components import Input, Mass, Spring\n"
+        "from symrail.model import Model\n"
+        "def build():\n"
+        "    m = Model('pair')\n"
+        "    m.add(Input('u'), Mass('a', m=1.0), Mass('b', m=2.0),\n"
+        "          Spring('s1', a='a', b='b', k=1.0), Spring('s2', a='a', b='b', k=2.0),\n"
+        "          Spring('s3', a='b', b='u', k=3.0))\n"
+        "    return m\n")
+    r = _run_in(tmp_path, "show", "pair.py", "--no-stiffness")
+    assert r.returncode == 0, r.stderr
+    assert "[a]  m_a*a'' + (k_s1 + k_s2)*a - (k_s1 + k_s2)*b = 0" in r.stdout
+
+
+def test_generate_a_dotted_model_name_keeps_it(tmp_path):
+    import shutil
+    (tmp_path / "models").mkdir()
+    shutil.copy(REPO / "models" / "damper.py", tmp_path / "models" / "my.v2.py")
+    shutil.copy(REPO / "models" / "reference-vehicle.toml", tmp_path / "models")  # its data
+    r = _run_in(tmp_path, "generate", "my.v2")
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "generated" / "my.v2.py").is_file()
+    assert not (tmp_path / "generated" / "my.py").exists()

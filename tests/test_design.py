@@ -144,3 +144,11 @@ def test_comfort_index_of_the_bogie_vehicle_from_its_input_positions():
     assert got == pytest.approx(want, rel=1e-12)
     with pytest.raises(ValueError, match="INPUT_POSITIONS"):
         comfort_index(object(), F, SPEED, "erri-low", None)
+
+
+def test_a_ratio_warning_through_comfort_index_points_at_the_callers_line(paper_generated):
+    import warnings
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        comfort_index(paper_generated, F, SPEED, "erri-low", PITCH, zeta_carbody_bending_1=2.0)
+    assert [w.filename for w in seen if "damping ratio" in str(w.message)] == [__file__]

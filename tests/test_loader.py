@@ -81,3 +81,11 @@ def test_dotted_names_and_directory_first(user_folder):
     (user_folder / "paper_vehicle.py").write_text("raise SystemExit('impostor')\n")
     got = loader.find_generated("paper_vehicle.py", REPO / "generated")
     assert got == REPO / "generated" / "paper_vehicle.py"
+
+
+def test_an_explicit_dot_slash_path_is_the_users_file(user_folder):
+    import shutil
+    shutil.copy(REPO / "generated" / "damper.py", user_folder / "paper_vehicle.py")
+    assert loader.find_generated("./paper_vehicle.py").resolve() == \
+        user_folder / "paper_vehicle.py"
+    assert loader.import_generated("./paper_vehicle.py").MODEL == "damper"

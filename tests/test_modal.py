@@ -399,3 +399,22 @@ def test_rotation_modes_get_kg_m2_where_the_table_knows():
         is None
     with pytest.raises(ValueError, match="not modes"):
         ModalTable(("m1",), (0.0,), (0.0,), (1.0,), ("p",), [[2.0]], rotations=("pitch",))
+
+
+def test_rotation_detection_is_sign_free_and_refuses_a_mix(tmp_path):
+    # pitch stored as -x is still a rotation; a rigid mode mixing bounce and pitch
+    # (1 + x) cannot be told, so the units stay unknown rather than wrongly "kg"
+    text = REFERENCE.read_text()
+    doc = tomllib.loads(text)
+    x = doc["carbody"]["points"]
+    for mode in doc["carbody"]["modes"]:
+        if mode["name"] == "pitch":
+            mode["phi"] = {p: -v for p, v in x.items()}
+    path = tmp_path / "flipped.json"
+    path.write_text(json.dumps(doc))
+    assert read_modal_table(path).rotations == ("pitch",)
+    for mode in doc["carbody"]["modes"]:
+        if mode["name"] == "pitch":
+            mode["phi"] = {p: 1.0 + v for p, v in x.items()}
+    path.write_text(json.dumps(doc))
+    assert read_modal_table(path).rotations is None

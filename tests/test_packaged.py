@@ -58,8 +58,11 @@ def test_generate_checks_but_does_not_rewrite_the_packaged_copies(site, tmp_path
     assert r.returncode == 0, r.stderr
     assert "4 generated module(s) up to date in" in r.stdout and "_generated" in r.stdout
     before = (site / "symrail" / "_generated" / "damper.py").stat().st_mtime_ns
-    r = run(site, tmp_path, "-m", "symrail", "generate")
-    assert r.returncode == 2 and "will not rewrite them" in r.stderr
+    for args in ((), ("damper",), ("models/damper.py",)):      # all, or one by name or path
+        r = run(site, tmp_path, "-m", "symrail", "generate", *args)
+        assert r.returncode == 2 and "will not rewrite" in r.stderr, args
     assert (site / "symrail" / "_generated" / "damper.py").stat().st_mtime_ns == before
+    r = run(site, tmp_path, "-m", "symrail", "generate", "damper", "--out", "mine")
+    assert r.returncode == 0 and (tmp_path / "mine" / "damper.py").is_file(), r.stderr
     r = run(site, tmp_path, "-m", "symrail", "show", "models/bogie_vehicle.py")
     assert r.returncode == 0 and "24 dofs" in r.stdout, r.stderr
