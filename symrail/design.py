@@ -173,12 +173,14 @@ class DesignResult:
 
 
 def _bounds(module, bounds, surge, params):
-    if not isinstance(bounds, dict):
-        raise TypeError(f"optimize: bounds must be a dict name -> (lo, hi), got {bounds!r}")
-    need = ["c", "kb"] + (["ms"] if surge else [])
-    if sorted(bounds) != sorted(need):
-        raise ValueError(f"optimize: bounds has keys {sorted(bounds)}, expected {need} "
-                         f"(surge={surge!r})")
+    if not isinstance(bounds, dict) or not bounds:
+        raise TypeError(f"optimize: bounds must be a non-empty dict name -> (lo, hi), got "
+                        f"{bounds!r}")
+    if surge != ("ms" in bounds):
+        raise ValueError(f"optimize: bounds has keys {sorted(bounds)}; surge={surge!r} "
+                         f"{'needs' if surge else 'excludes'} 'ms' (the surge mass is "
+                         f"searched exactly when surge=True)")
+    need = list(bounds)
     out = {}
     for name in need:
         if name not in module.PARAMETERS:
@@ -212,15 +214,17 @@ def _grid_eval(module, f, speed, spectrum, d, index, wr, params, sets):
 
 def optimize(module, bounds, f_hz, speed, spectrum, pivot_pitch, surge=False,
              index="Wb_rms", n_grid=9, maxfev=300, wavelength_range=None, **params):
-    """Minimise the comfort index over ``c``, ``kb`` (and ``ms``) within bounds.
+    """Minimise the comfort index over the parameters of ``bounds`` within them.
 
     Parameters
     ----------
     module : module
         Generated vehicle module (see :func:`comfort_index`).
     bounds : dict
-        ``{"c": (lo, hi) [N s/m], "kb": (lo, hi) [N/m]}``, plus
-        ``"ms": (lo, hi) [kg]`` when ``surge``.
+        Parameter name -> (lo, hi) [SI], e.g. ``{"c": (lo, hi) [N s/m], "kb": (lo, hi)
+        [N/m]}``, plus ``"ms": (lo, hi) [kg]`` when ``surge``; any of the module's
+        parameters may be searched (e.g. ``kp`` and ``cp`` of the bogie vehicle), though
+        :func:`figure` draws the (c, kb[, ms]) searches only.
     f_hz, speed, spectrum, pivot_pitch, index, wavelength_range
         As in :func:`comfort_index`.
     surge : bool
@@ -352,6 +356,10 @@ def figure(result: DesignResult):
     Returns a matplotlib ``Figure`` (Agg canvas).
     """
     from symrail.plots import figure as new_figure
+    if set(result.grid) not in ({"c", "kb"}, {"c", "kb", "ms"}):
+        raise ValueError(f"figure draws searches over (c, kb) or (c, kb, ms); this one "
+                         f"searched {list(result.grid)}: use result.grid_index and "
+                         f"result.tradeoff (write_csv) instead")
     c, kb = result.grid["c"], result.grid["kb"]
     opt, nom = result.optimum, result.nominal
     z = result.grid_index

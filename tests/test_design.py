@@ -152,3 +152,29 @@ def test_a_ratio_warning_through_comfort_index_points_at_the_callers_line(paper_
         warnings.simplefilter("always")
         comfort_index(paper_generated, F, SPEED, "erri-low", PITCH, zeta_carbody_bending_1=2.0)
     assert [w.filename for w in seen if "damping ratio" in str(w.message)] == [__file__]
+
+
+def test_optimize_the_primary_suspension_of_the_bogie_vehicle():
+    # any module parameters may be searched: kp and cp of the bogie vehicle (wheelsets at
+    # INPUT_POSITIONS); no worse than an independent 4 x 4 linear grid evaluated here with
+    # the delayed sum written in the test (delays 0, a/V, d/V, (d + a)/V)
+    from conftest import _generated
+    from symrail.design import figure
+    bogies = _generated("bogie_vehicle")
+    bounds = {"kp": (2e6, 3e7), "cp": (2e3, 5e4)}
+    res = optimize(bogies, bounds, F, SPEED, "erri-low", None, n_grid=4, maxfev=60)
+    assert set(res.optimum) == {"kp", "cp"} and res.grid_index.shape == (4, 4)
+    tau = np.array([0.0, 2.5, 17.5, 20.0]) / SPEED
+    S_z = temporal_psd("erri-low", F, SPEED)
+
+    def worst(**p):
+        G = np.einsum("oif,if->of", bogies.frf(F, **p), np.exp(-2j * np.pi * tau[:, None] * F))
+        return max(weighted_rms(F, s, "Wb", band=(0.5, 30.0)) for s in np.abs(G) ** 2 * S_z)
+    grid = [worst(kp=kp, cp=cp) for kp in np.linspace(*bounds["kp"], 4)
+            for cp in np.linspace(*bounds["cp"], 4)]
+    assert res.index_optimum <= min(grid) * (1 + 1e-9)
+    assert res.index_optimum == pytest.approx(worst(**res.optimum), rel=1e-9)
+    with pytest.raises(ValueError, match="figure draws"):
+        figure(res)
+    with pytest.raises(ValueError, match="no parameter"):
+        optimize(bogies, {"k_nope": (1.0, 2.0)}, F, SPEED, "erri-low", None)
