@@ -28,7 +28,7 @@ def _model_files(paths, folder, models_dir_arg=None):
 def cmd_generate(args):
     from .codegen import generate_source, load_model, model_sources, write_module
     from .staleness import compare
-    from .loader import generated_for, is_packaged, models_dir
+    from .loader import generated_for, is_packaged, models_dir, search_folders
     stale, checked = [], []
     try:
         folder = models_dir(args.models_dir).resolve()
@@ -36,8 +36,7 @@ def cmd_generate(args):
         if not args.models:
             raise
         folder = None                    # model files given by path, no models/ folder
-    from .loader import _folders
-    searched = {f.resolve() for f in _folders("models", args.models_dir) if f.is_dir()}
+    searched = {f.resolve() for f in search_folders("models", args.models_dir) if f.is_dir()}
     if folder is not None:
         searched.add(folder)
     for path in _model_files(args.models, folder, args.models_dir):

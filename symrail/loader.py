@@ -15,7 +15,8 @@ import sys
 from pathlib import Path
 
 __all__ = ["checkout", "generated_dir", "generated_for", "import_generated", "is_packaged",
-           "models_dir", "find_model", "find_generated", "vehicle_models_dir"]
+           "search_folders", "models_dir", "find_model", "find_generated",
+           "vehicle_models_dir"]
 
 VEHICLE_TOML = "reference-vehicle.toml"
 
@@ -31,7 +32,7 @@ def checkout() -> Path | None:
 _PACKAGED = Path(__file__).resolve().parent           # symrail/_models, symrail/_generated
 
 
-def _folders(kind: str, directory=None) -> list:
+def search_folders(kind: str, directory=None) -> list:
     """Where ``kind`` ("models" or "generated") files are looked up, in order."""
     if directory is not None:
         return [Path(directory)]
@@ -62,7 +63,7 @@ def generated_for(models_folder) -> Path:
 def generated_dir(directory=None) -> Path:
     """The folder of generated modules: ``directory``, else ``./generated``, else the
     checkout's ``generated/``, else a wheel's ``symrail/_generated``."""
-    folders = _folders("generated", directory)
+    folders = search_folders("generated", directory)
     return next((p for p in folders if p.is_dir()), folders[-1])
 
 
@@ -76,7 +77,7 @@ def models_dir(directory=None) -> Path:
     FileNotFoundError
         When ``directory`` is not given and neither folder exists.
     """
-    folders = _folders("models", directory)
+    folders = search_folders("models", directory)
     found = next((p for p in folders if p.is_dir()), None)
     if directory is not None:
         return Path(directory)
@@ -91,7 +92,7 @@ def vehicle_models_dir(directory=None) -> Path:
     """The models folder holding ``reference-vehicle.toml``: ``directory``, else the first
     of ``./models``, the checkout's ``models/`` and a wheel's ``symrail/_models`` that has
     it."""
-    folders = _folders("models", directory)
+    folders = search_folders("models", directory)
     for folder in folders:
         if (folder / VEHICLE_TOML).is_file():
             return folder
@@ -103,7 +104,7 @@ def vehicle_models_dir(directory=None) -> Path:
 def _find(kind: str, name, directory=None) -> Path:
     text = str(name)
     path = Path(text)
-    folders = _folders(kind, directory)
+    folders = search_folders(kind, directory)
     stem = text[:-3] if text.endswith(".py") else text      # "my.v2" is a name, not a path
     if len(path.parts) > 1 or "/" in text or "\\" in text:   # a path (also "./x.py")
         if path.is_file():
