@@ -3,7 +3,7 @@
 # model-sha256: da52448f6727fc4026650f1b0ae26a04af439267b64c8d3b4ad9c654ebadcc6e
 # sources: bogie_vehicle.py reference-vehicle.toml bogie-vehicle.toml
 # sources-sha256: 474389f40a56cb9d0012e063e2f72d8c61ff0de1459bc64ad110bfe540408052
-# body-sha256: b3154cebe6ffa04d09c6e3d65e64c49d51b44f966968f0cfc3a18a44b9a1e3e3
+# body-sha256: 4b8eb943b5cd64328a506c542c8070fd6e85f9cde5531ca83ca26fff6cf2dd44
 # ---- body ----
 """bogie_vehicle: in-plane carbody on two bogie frames with primary and secondary suspensions, four wheelset inputs
 
@@ -13,7 +13,8 @@ Sign convention: positive up; see symrail.conventions.
 
 Needs numpy alone (python-control for to_ss / to_frd). Interface: PARAMETERS
 (read-only defaults [SI]), UNITS, DESCRIPTIONS, OUTPUT_UNITS, DOFS, STATES, INPUTS,
-OUTPUTS, INPUT_POSITIONS (x [m] where each input meets the track, or None);
+OUTPUTS, INPUT_POSITIONS (x [m] where each input meets the track, or None),
+INPUT_UNITS;
 frf(f_hz, **params) -> complex (*batch, n_outputs, n_inputs, n_f);
 mck, output_maps, abcd (states named after dofs, shifted by the inputs where
 damping joins a dof to an input: see abcd); to_ss, to_frd (python-control).
@@ -23,7 +24,7 @@ import types as _types
 import numpy as np
 from numpy import pi
 
-__all__ = ['MODEL', 'DOFS', 'STATES', 'INPUTS', 'INPUT_POSITIONS', 'OUTPUTS', 'OUTPUT_UNITS', 'PARAMETERS', 'UNITS',
+__all__ = ['MODEL', 'DOFS', 'STATES', 'INPUTS', 'INPUT_POSITIONS', 'INPUT_UNITS', 'OUTPUTS', 'OUTPUT_UNITS', 'PARAMETERS', 'UNITS',
            'DESCRIPTIONS', 'mck', 'output_maps', 'abcd', 'frf', 'to_ss', 'to_frd']
 
 MODEL = 'bogie_vehicle'
@@ -35,6 +36,12 @@ INPUT_POSITIONS = {
     'z_w2': 7.5,
     'z_w3': -7.5,
     'z_w4': -10.0,
+}
+INPUT_UNITS = {
+    'z_w1': 'm',
+    'z_w2': 'm',
+    'z_w3': 'm',
+    'z_w4': 'm',
 }
 OUTPUTS = ('floor_front', 'floor_centre', 'floor_rear', )
 OUTPUT_UNITS = {

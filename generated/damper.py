@@ -3,7 +3,7 @@
 # model-sha256: 1c771e13d036c1e369b937e2db432f69c9db235a80180e89d27e6ef50c8d432f
 # sources: damper.py reference-vehicle.toml
 # sources-sha256: d1a77c108a24a872b8eef5aae99b501df288ee9d20561190f9abec8c411b47e5
-# body-sha256: 7216745670c19cd162d254808a52532e4bda33948d86a0c2eb95399ddb22d1de
+# body-sha256: 7f55ad0994a5caba562bb6656e0b3172d458d93ce579ac4b982cbcebdb3ef0c7
 # ---- body ----
 """damper: 1 hydraulic damper(s) and 0 coil spring(s) between a blocked carbody and a driven bogie
 
@@ -13,7 +13,8 @@ Sign convention: positive up; see symrail.conventions.
 
 Needs numpy alone (python-control for to_ss / to_frd). Interface: PARAMETERS
 (read-only defaults [SI]), UNITS, DESCRIPTIONS, OUTPUT_UNITS, DOFS, STATES, INPUTS,
-OUTPUTS, INPUT_POSITIONS (x [m] where each input meets the track, or None);
+OUTPUTS, INPUT_POSITIONS (x [m] where each input meets the track, or None),
+INPUT_UNITS;
 frf(f_hz, **params) -> complex (*batch, n_outputs, n_inputs, n_f);
 mck, output_maps, abcd (states named after dofs, shifted by the inputs where
 damping joins a dof to an input: see abcd); to_ss, to_frd (python-control).
@@ -22,7 +23,7 @@ import types as _types
 
 import numpy as np
 
-__all__ = ['MODEL', 'DOFS', 'STATES', 'INPUTS', 'INPUT_POSITIONS', 'OUTPUTS', 'OUTPUT_UNITS', 'PARAMETERS', 'UNITS',
+__all__ = ['MODEL', 'DOFS', 'STATES', 'INPUTS', 'INPUT_POSITIONS', 'INPUT_UNITS', 'OUTPUTS', 'OUTPUT_UNITS', 'PARAMETERS', 'UNITS',
            'DESCRIPTIONS', 'mck', 'output_maps', 'abcd', 'frf', 'to_ss', 'to_frd']
 
 MODEL = 'damper'
@@ -31,6 +32,9 @@ STATES = ('damper_bogie_1.node', )
 INPUTS = ('z_bogie', )
 INPUT_POSITIONS = {
     'z_bogie': None,
+}
+INPUT_UNITS = {
+    'z_bogie': 'm',
 }
 OUTPUTS = ('force_carbody', )
 OUTPUT_UNITS = {

@@ -3,7 +3,7 @@
 # model-sha256: 72f78205e258688383d9276391abfe676d880741f5f0bf89ac3ad14fe2eb6159
 # sources: paper_vehicle.py reference-vehicle.toml
 # sources-sha256: c44f6470ff00e12bd85c226a19039fe71bcc2297bb5c8221cbe2265d1e878089
-# body-sha256: 82fbfc7104189cdc55421c26d3b2bb7ebfb6cec8ebe7f8d3a54974a72d9b9146
+# body-sha256: ee8c00d2f04edaf8dafca7504aa2cca0faa6c780207b97dba9cd9530dd0ccc2e
 # ---- body ----
 """paper_vehicle: in-plane carbody on front and rear secondary suspensions
 
@@ -13,7 +13,8 @@ Sign convention: positive up; see symrail.conventions.
 
 Needs numpy alone (python-control for to_ss / to_frd). Interface: PARAMETERS
 (read-only defaults [SI]), UNITS, DESCRIPTIONS, OUTPUT_UNITS, DOFS, STATES, INPUTS,
-OUTPUTS, INPUT_POSITIONS (x [m] where each input meets the track, or None);
+OUTPUTS, INPUT_POSITIONS (x [m] where each input meets the track, or None),
+INPUT_UNITS;
 frf(f_hz, **params) -> complex (*batch, n_outputs, n_inputs, n_f);
 mck, output_maps, abcd (states named after dofs, shifted by the inputs where
 damping joins a dof to an input: see abcd); to_ss, to_frd (python-control).
@@ -23,7 +24,7 @@ import types as _types
 import numpy as np
 from numpy import pi
 
-__all__ = ['MODEL', 'DOFS', 'STATES', 'INPUTS', 'INPUT_POSITIONS', 'OUTPUTS', 'OUTPUT_UNITS', 'PARAMETERS', 'UNITS',
+__all__ = ['MODEL', 'DOFS', 'STATES', 'INPUTS', 'INPUT_POSITIONS', 'INPUT_UNITS', 'OUTPUTS', 'OUTPUT_UNITS', 'PARAMETERS', 'UNITS',
            'DESCRIPTIONS', 'mck', 'output_maps', 'abcd', 'frf', 'to_ss', 'to_frd']
 
 MODEL = 'paper_vehicle'
@@ -33,6 +34,10 @@ INPUTS = ('z_front', 'z_rear', )
 INPUT_POSITIONS = {
     'z_front': 8.75,
     'z_rear': -8.75,
+}
+INPUT_UNITS = {
+    'z_front': 'm',
+    'z_rear': 'm',
 }
 OUTPUTS = ('floor_front', 'floor_centre', 'floor_rear', )
 OUTPUT_UNITS = {

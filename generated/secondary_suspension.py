@@ -3,7 +3,7 @@
 # model-sha256: badf1380da7a0a50a4cb1facd34304f5c31e7d71a132c98b12f14860e2f71faf
 # sources: secondary_suspension.py reference-vehicle.toml
 # sources-sha256: aca79501eb497e81bba329ad1d6e28d0a0a363e0c82ce10c8c453fb0d5c006a2
-# body-sha256: f4335bebf904b54cfb7e532bfc7c2ecd404aea5cb4f455eff6ac6eb79fa3e123
+# body-sha256: 0f1e3ae141cf1d1946a877c4815041a5393a4ec16eff76ee045cc4e38f0d388b
 # ---- body ----
 """secondary_suspension: 2 hydraulic damper(s) and 4 coil spring(s) between a blocked carbody and a driven bogie
 
@@ -13,7 +13,8 @@ Sign convention: positive up; see symrail.conventions.
 
 Needs numpy alone (python-control for to_ss / to_frd). Interface: PARAMETERS
 (read-only defaults [SI]), UNITS, DESCRIPTIONS, OUTPUT_UNITS, DOFS, STATES, INPUTS,
-OUTPUTS, INPUT_POSITIONS (x [m] where each input meets the track, or None);
+OUTPUTS, INPUT_POSITIONS (x [m] where each input meets the track, or None),
+INPUT_UNITS;
 frf(f_hz, **params) -> complex (*batch, n_outputs, n_inputs, n_f);
 mck, output_maps, abcd (states named after dofs, shifted by the inputs where
 damping joins a dof to an input: see abcd); to_ss, to_frd (python-control).
@@ -22,7 +23,7 @@ import types as _types
 
 import numpy as np
 
-__all__ = ['MODEL', 'DOFS', 'STATES', 'INPUTS', 'INPUT_POSITIONS', 'OUTPUTS', 'OUTPUT_UNITS', 'PARAMETERS', 'UNITS',
+__all__ = ['MODEL', 'DOFS', 'STATES', 'INPUTS', 'INPUT_POSITIONS', 'INPUT_UNITS', 'OUTPUTS', 'OUTPUT_UNITS', 'PARAMETERS', 'UNITS',
            'DESCRIPTIONS', 'mck', 'output_maps', 'abcd', 'frf', 'to_ss', 'to_frd']
 
 MODEL = 'secondary_suspension'
@@ -31,6 +32,9 @@ STATES = ('spring_bogie_1.surge', 'spring_bogie_2.surge', 'spring_bogie_3.surge'
 INPUTS = ('z_bogie', )
 INPUT_POSITIONS = {
     'z_bogie': None,
+}
+INPUT_UNITS = {
+    'z_bogie': 'm',
 }
 OUTPUTS = ('force_carbody', )
 OUTPUT_UNITS = {

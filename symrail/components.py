@@ -25,7 +25,8 @@ from .modaltable import ModalTable
 from .params import Parameter, as_parameter, check_value
 
 __all__ = ["Component", "Element", "Mass", "Node", "Spring", "Dashpot", "KelvinVoigt",
-           "HydraulicDamper", "CoilSpring", "ModalBody", "RigidBeam", "Input", "GROUND"]
+           "HydraulicDamper", "CoilSpring", "ModalBody", "RigidBeam", "Input", "Actuator",
+           "GROUND"]
 
 _HALF = sp.Rational(1, 2)
 
@@ -491,6 +492,26 @@ class Input(Component):
 
     def energies(self, z, v):
         return sp.S.Zero, sp.S.Zero, sp.S.Zero
+
+
+@dataclass(frozen=True)
+class Actuator(Element):
+    """A force actuator: an input force ``F`` [N], named after the actuator, pushing
+    terminal ``a`` up and ``b`` down (``b`` defaults to ground), e.g. an active suspension
+    beside the secondary.  It adds no stiffness, damping or mass: its work is
+    ``V = -F (z_a - z_b)``, so the generalised force on ``a`` is ``+F``.  Its input has
+    unit N (``INPUT_UNITS`` of the generated module); it is not a terminal.
+
+    Parameters
+    ----------
+    description : str
+        What the actuator is.
+    """
+
+    description: str = ""
+
+    def energies(self, z, v):
+        return sp.S.Zero, -z["f"] * _stretch(z, "a", "b"), sp.S.Zero
 
 
 def surge_frequency(ks: float, ms: float) -> float:

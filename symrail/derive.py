@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from .components import Element, Input
+from .components import Actuator, Element, Input
 from .outputs import Force, _Kinematic
 
 __all__ = ["SecondOrderSystem", "Assembly", "assembly", "derive", "coordinate_symbol"]
@@ -48,7 +48,8 @@ class _Local:
 
 
 def _local(model, comp, index) -> _Local:
-    keys = (["a", "b"] if isinstance(comp, Element) else []) + list(comp.dofs())
+    keys = ((["a", "b"] if isinstance(comp, Element) else [])
+            + (["f"] if isinstance(comp, Actuator) else []) + list(comp.dofs()))
     z = {k: sp.Symbol(f"z_{k}", real=True) for k in keys}
     v = {k: sp.Symbol(f"v_{k}", real=True) for k in keys}
     T, V, D = comp.energies(z, v)
@@ -58,6 +59,8 @@ def _local(model, comp, index) -> _Local:
     for k in keys:
         if k in ("a", "b") and isinstance(comp, Element):
             res = model.resolve(getattr(comp, k))
+        elif k == "f" and isinstance(comp, Actuator):
+            res = {("u", comp.name): 1.0}            # the actuator's force, an input [N]
         else:
             res = {("q", comp.dof_name(k)): 1.0}
         maps.append({index[key]: coef for key, coef in res.items()})
@@ -146,7 +149,7 @@ class SecondOrderSystem:
 
     @property
     def u(self) -> sp.Matrix:
-        """Input displacement symbols."""
+        """Input symbols: displacements [m] (Input), forces [N] (Actuator)."""
         return sp.Matrix([coordinate_symbol(i) for i in self.inputs])
 
     @property

@@ -17,7 +17,7 @@ import hashlib
 
 import numpy as np
 
-from .components import Component, Element, Input, Mass, ModalBody
+from .components import Actuator, Component, Element, Input, Mass, ModalBody
 from .conventions import GROUND
 from .outputs import Force, Output, _Kinematic
 
@@ -84,8 +84,15 @@ class Model:
 
     @property
     def inputs(self) -> tuple:
-        """Input (prescribed displacement) names, in order."""
-        return tuple(c.name for c in self.components if isinstance(c, Input))
+        """Input names, in order: prescribed displacements (Input) and actuator forces
+        (Actuator)."""
+        return tuple(c.name for c in self.components if isinstance(c, (Input, Actuator)))
+
+    @property
+    def input_units(self) -> dict:
+        """Input name -> SI unit: "m" (an Input's displacement), "N" (an Actuator's force)."""
+        return {c.name: "N" if isinstance(c, Actuator) else "m" for c in self.components
+                if isinstance(c, (Input, Actuator))}
 
     @property
     def output_names(self) -> tuple:
@@ -245,6 +252,8 @@ class Model:
             return head if dot and head in bodies else t
 
         for e in elements:
+            if isinstance(e, Actuator):
+                continue                       # a force holds nothing
             for other in (node(e.b), *(e.dof_name(d) for d in e.dofs())):
                 parent[find(other)] = find(node(e.a))
         anchors = {find(GROUND), *(find(c.name) for c in self.components

@@ -35,7 +35,7 @@ import sympy as sp  # noqa: E402
 
 from symrail import carbody, comfort, fe, response, track, vehicle, weightings  # noqa: E402
 from symrail.codegen import build, generate_source, load_model  # noqa: E402
-from symrail.components import (CoilSpring, Component, Dashpot,  # noqa: E402
+from symrail.components import (Actuator, CoilSpring, Component, Dashpot,  # noqa: E402
                                 HydraulicDamper, Input, KelvinVoigt, Mass, ModalBody,
                                 RigidBeam, Spring)
 from symrail.model import Model, ModelError  # noqa: E402
@@ -211,6 +211,8 @@ CASES = [
          lambda: Mass("m1"), TypeError, ("m_m1", "None", "real number")),
     Case("components.Mass", "name that is not an identifier",
          lambda: Mass("1st mass", m=1.0), ValueError, ("'1st mass'", "identifier")),
+    Case("components.Actuator", "terminal a forgotten",
+         lambda: Actuator("act"), ValueError, ("'act'", "a=... and b=...")),
     Case("components.Spring", "terminals a and b forgotten",
          lambda: Spring("k1", k=1.0), ValueError, ("'k1'", "a=... and b=...")),
     Case("components.Spring", "infinite stiffness",

@@ -332,7 +332,7 @@ def test_generated_interface_is_read_only_and_listed(paper_generated):
         paper_generated.PARAMETERS["c"] = 1.0          # defaults cannot be changed by accident
     public = {"mck", "output_maps", "abcd", "frf", "to_ss", "to_frd", "PARAMETERS", "UNITS",
               "DESCRIPTIONS", "OUTPUT_UNITS", "MODEL", "DOFS", "STATES", "INPUTS", "OUTPUTS",
-              "INPUT_POSITIONS"}
+              "INPUT_POSITIONS", "INPUT_UNITS"}
     assert set(paper_generated.__all__) == public
     assert all(hasattr(paper_generated, name) for name in public)
     import pydoc

@@ -278,3 +278,47 @@ def test_rigid_beam_matrices_equal_the_hand_written_ones():
     z = k1 * (k1 * x1 ** 2 + k2 * x2 ** 2 - x1 * (k1 * x1 + k2 * x2)) / det
     th = k1 * ((k1 + k2) * x1 - (k1 * x1 + k2 * x2)) / det
     assert H0[0].real == pytest.approx(z + 0.5 * th, rel=1e-12)
+
+
+def test_actuator_force_input_closed_form_and_a_skyhook_loop_by_signal_names():
+    # quarter car: m z'' + c (z' - u') + k (z - u) = F (actuator on the body, +F up):
+    # z/F = 1 / (m s^2 + c s + k); the actuator's force on the body is +F; with skyhook
+    # F = -c_sky z', z/u = (c s + k) / (m s^2 + (c + c_sky) s + k) (Newton, by hand)
+    import control
+
+    from symrail.components import Actuator, Dashpot
+    from symrail.outputs import Force, Velocity
+    m_, k_, c_, c_sky = 100.0, 1e4, 200.0, 3e3
+    model = Model("qact")
+    model.add(Input("u"), Mass("body", m=m_), Spring("k", a="body", b="u", k=k_),
+              Dashpot("c", a="body", b="u", c=c_), Actuator("act", a="body"),
+              Displacement("z", at="body"), Velocity("v", at="body"),
+              Force("f_act", elements=["act"], on="body"))
+    mod = build(model)
+    assert mod.INPUTS == ("u", "act") and mod.INPUT_UNITS == {"u": "m", "act": "N"}
+    f = np.array([0.3, 1.59, 4.0, 12.0])
+    s = 2j * np.pi * f
+    H = mod.frf(f)
+    np.testing.assert_allclose(H[0, 1], 1 / (m_ * s ** 2 + c_ * s + k_), rtol=1e-12)
+    np.testing.assert_allclose(H[2, 1], 1.0, rtol=1e-12)
+    plant = mod.to_ss()
+    sky = control.ss([], [], [], [[-c_sky]], inputs=["v"], outputs=["act"], name="sky")
+    loop = control.interconnect([plant, sky], inplist=["u"], outlist=["z"],
+                                check_unused=False)          # f_act: not fed back
+    got = np.squeeze(control.frequency_response(loop, 2 * np.pi * f).complex)
+    np.testing.assert_allclose(got, (c_ * s + k_) / (m_ * s ** 2 + (c_ + c_sky) * s + k_),
+                               rtol=1e-9)
+
+
+def test_an_actuator_holds_nothing_and_is_not_a_terminal():
+    from symrail.components import Actuator
+    loose = Model("loose")
+    loose.add(Input("u"), Mass("m1", m=1.0), Spring("k1", a="u", b="ground", k=1.0),
+              Actuator("act", a="m1"), Displacement("z", at="m1"))
+    with pytest.raises(ModelError, match="free-floating"):
+        loose.validate()
+    bad = Model("bad")
+    bad.add(Input("u"), Mass("m1", m=1.0), Spring("k1", a="m1", b="u", k=1.0),
+            Actuator("act", a="m1"), Spring("k2", a="act", b="ground", k=1.0))
+    with pytest.raises(ModelError, match="'act' is not a terminal"):
+        bad.validate()
