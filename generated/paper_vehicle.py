@@ -2,8 +2,8 @@
 # DO NOT EDIT: regenerate with `symrail generate models/paper_vehicle.py`.
 # model-sha256: 72f78205e258688383d9276391abfe676d880741f5f0bf89ac3ad14fe2eb6159
 # sources: paper_vehicle.py reference-vehicle.toml
-# sources-sha256: c44f6470ff00e12bd85c226a19039fe71bcc2297bb5c8221cbe2265d1e878089
-# body-sha256: ee8c00d2f04edaf8dafca7504aa2cca0faa6c780207b97dba9cd9530dd0ccc2e
+# sources-sha256: dc8299e5da7dfe913844736e6857c62f68b7cdf2a4009e36d0e5db48c0573ba8
+# body-sha256: a78251f8ba428069f19b5172763061cc0eac57e876f0bf3ad29add82dc846036
 # ---- body ----
 """paper_vehicle: in-plane carbody on front and rear secondary suspensions
 
@@ -25,7 +25,8 @@ import numpy as np
 from numpy import pi
 
 __all__ = ['MODEL', 'DOFS', 'STATES', 'INPUTS', 'INPUT_POSITIONS', 'INPUT_UNITS', 'OUTPUTS', 'OUTPUT_UNITS', 'PARAMETERS', 'UNITS',
-           'DESCRIPTIONS', 'mck', 'output_maps', 'abcd', 'frf', 'to_ss', 'to_frd']
+           'DESCRIPTIONS', 'mck', 'output_maps', 'abcd', 'state_shift', 'frf', 'to_ss',
+           'to_frd']
 
 MODEL = 'paper_vehicle'
 DOFS = ('carbody.bounce', 'carbody.pitch', 'carbody.bending_1', 'carbody.floor_3', 'carbody.floor_5', 'carbody.floor_7', 'carbody.floor_10', 'carbody.floor_15', 'damper_front_1.node', 'damper_front_2.node', 'spring_front_1.surge', 'spring_front_2.surge', 'spring_front_3.surge', 'spring_front_4.surge', 'damper_rear_1.node', 'damper_rear_2.node', 'spring_rear_1.surge', 'spring_rear_2.surge', 'spring_rear_3.surge', 'spring_rear_4.surge', )
@@ -446,7 +447,7 @@ def _ss_raw(shape, *p, mck=None, full=True):
     Cp = tuple(Y[k][..., :n] @ T0 if k in _ORDERS else None for k in range(3))
     Dp = tuple(Y[k][..., :n] @ U0[0] + Y[k][..., n:] if k in _ORDERS else None
                for k in range(3))
-    return A, B, Cz, D[0], Cp, Dp, D[1:]
+    return A, B, Cz, D[0], Cp, Dp, D[1:], G1
 
 
 _INF = float("inf")
@@ -477,7 +478,8 @@ def _values(params, scalar=False):
     values = []
     for name, default in PARAMETERS.items():
         v = params.get(name, default)
-        if isinstance(v, (bool, np.bool_)) or (isinstance(v, np.ndarray) and v.dtype == bool):
+        if isinstance(v, (bool, np.bool_, str, bytes)) or (
+                isinstance(v, np.ndarray) and v.dtype.kind in "bUSO"):
             raise TypeError(f"{MODEL}: parameter {name!r} must be a real number, got {v!r}")
         if type(v) is float and (0.0 < v < _INF or (v == 0.0 and name in _NONNEGATIVE)):
             if v > 1.0 and name in _RATIOS:
@@ -569,28 +571,48 @@ def abcd(**params):
     space exists for it; ``frf`` still works).
     """
     p, shape = _values(params)
-    A, B, C, D, _, _, extra = _ss_raw(shape, *p)
+    A, B, C, D, _, _, extra, _ = _ss_raw(shape, *p)
     _require_proper(C, extra)
     return A, B, C, D
 
 
-def _require_proper(C, extra):
+def state_shift(**params):
+    """``G1`` (states x inputs): the physical quantities of the states are ``w = z + G1 u``
+    (``z`` the states of :func:`abcd` / ``to_ss``); zero rows for unshifted states.  E.g.
+    for a state at rest, ``z0 = w0 - G1 u0``."""
+    p, shape = _values(params)
+    return _ss_raw(shape, *p)[7]
+
+
+def _outputs_index(outputs):
+    if outputs is None:
+        return list(range(len(OUTPUTS)))
+    names = [outputs] if isinstance(outputs, str) else list(outputs)
+    unknown = [n for n in names if n not in OUTPUTS]
+    if unknown or not names:
+        raise ValueError(f"{MODEL}: outputs={outputs!r}: unknown {unknown}; the outputs are "
+                         f"{list(OUTPUTS)}")
+    return [OUTPUTS.index(n) for n in names]
+
+
+def _require_proper(C, extra, rows=None):
     """Raise unless every input-derivative coefficient is round-off of its own output row.
 
     The reference is per output row (outputs have different units): the row's largest
     state coefficient; a row with none must have no derivative terms at all.
     """
+    rows = list(range(len(OUTPUTS))) if rows is None else rows
     ref = np.abs(C).max(axis=-1, initial=0.0)[..., :, None]
     for j, Dj in enumerate(extra, start=1):
         bad = np.argwhere(np.abs(Dj) > 1e-12 * ref)
         if bad.size:
             o, i = bad[0][-2:]
             raise ValueError(
-                f"{MODEL}: output {OUTPUTS[o]!r} depends on derivative {j} of input "
+                f"{MODEL}: output {OUTPUTS[rows[o]]!r} depends on derivative {j} of input "
                 f"{INPUTS[i]!r}, so the state space is not proper (e.g. a velocity or "
                 f"acceleration of an input terminal, the acceleration of a mass with a dashpot "
                 f"to an input, or the force of a dashpot attached to an input); frf() still "
-                f"gives its frequency response")
+                f"gives its frequency response, and to_ss(outputs=[...]) leaves it out")
 
 
 def _direct(s, mats, Y):
@@ -766,7 +788,7 @@ def _frf(f, p, shape, method="auto"):
     *mats, Y = mck
     if method == "direct":
         return _direct(s, mats, Y)
-    A, B, _, _, Cp, Dp, _ = _ss_raw(shape, *p, mck=mck, full=False)
+    A, B, _, _, Cp, Dp, _, _ = _ss_raw(shape, *p, mck=mck, full=False)
     if A.shape[-1] == 0:  # a static model: no dynamics, outputs are D u for every s
         return sum(s ** k * Dp[k][..., None] for k in _ORDERS)
     H, cond = _residue(s, A, B, Cp, Dp)
@@ -787,18 +809,22 @@ def _frf(f, p, shape, method="auto"):
     return H
 
 
-def to_ss(**params):
+def to_ss(outputs=None, **params):
     """python-control ``StateSpace`` with named states, inputs and outputs (scalar parameters).
 
-    States are named after their dofs and may be shifted by the inputs where damping joins
-    a dof to an input; see :func:`abcd`.
+    ``outputs``: names of the outputs to keep (default all), e.g. to leave out one that
+    has no proper state space.  States are named after their dofs and may be shifted by
+    the inputs where damping joins a dof to an input; see :func:`abcd` and
+    :func:`state_shift`.
     """
     import control
+    rows = _outputs_index(outputs)
     p, shape = _values(params, scalar=True)
-    A, B, C, D, _, _, extra = _ss_raw(shape, *p)
-    _require_proper(C, extra)
+    A, B, C, D, _, _, extra, _ = _ss_raw(shape, *p)
+    C, D, extra = C[rows], D[rows], [Dj[rows] for Dj in extra]
+    _require_proper(C, extra, rows)
     return control.ss(A, B, C, D, states=list(STATES), inputs=list(INPUTS),
-                      outputs=list(OUTPUTS), name=MODEL)
+                      outputs=[OUTPUTS[r] for r in rows], name=MODEL)
 
 
 def to_frd(f_hz, **params):

@@ -33,7 +33,7 @@ from symrail.modal import read_modal_table
 from symrail.outputs import Acceleration
 from symrail.vehicle import (BOGIE_KEYS, SECONDARY_KEYS, bogie_frame, bogie_parameters,
                              bogie_suspension, load_vehicle, primary_suspension,
-                             suspension_parameters)
+                             suspension_parameters, suspension_positions)
 
 DATA_FILES = ["reference-vehicle.toml", "bogie-vehicle.toml"]
 _HERE = Path(__file__).resolve().parent
@@ -46,7 +46,8 @@ def build(carbody=None, n_dampers=None, n_springs=None, bushings: int = 1, **val
     ----------
     carbody : ModalTable, optional
         Carbody modes (points ``susp_front``, ``susp_rear`` and the floor points); default:
-        the reference TOML's 8-mode stand-in.
+        the reference TOML's 8-mode stand-in.  The bogie centres' x come from its rigid
+        ``pitch`` mode when it has one (:func:`symrail.vehicle.suspension_positions`).
     n_dampers, n_springs, bushings
         Secondary suspension per bogie, as in ``models/paper_vehicle.py``.
     **values
@@ -72,9 +73,9 @@ def build(carbody=None, n_dampers=None, n_springs=None, bushings: int = 1, **val
     model = Model("bogie_vehicle", "in-plane carbody on two bogie frames with primary and "
                                    "secondary suspensions, four wheelset inputs")
     model.add(ModalBody("carbody", table=table))
-    wheelset = 1
+    wheelset, centres = 1, suspension_positions(table, ref)
     for end in ("front", "rear"):
-        x = ref["carbody"]["points"][f"susp_{end}"]
+        x = centres[end]
         names = (f"z_w{wheelset}", f"z_w{wheelset + 1}")
         for name, xw, which in zip(names, (x + a / 2, x - a / 2), ("leading", "trailing")):
             model.add(Input(name, x=xw, description=f"{end} bogie {which} wheelset vertical "

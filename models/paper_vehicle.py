@@ -21,7 +21,8 @@ from symrail.components import Input, ModalBody
 from symrail.model import Model
 from symrail.modal import read_modal_table
 from symrail.outputs import Acceleration
-from symrail.vehicle import bogie_suspension, load_vehicle, suspension_parameters
+from symrail.vehicle import (bogie_suspension, load_vehicle, suspension_parameters,
+                             suspension_positions)
 
 DATA_FILES = ["reference-vehicle.toml"]
 _HERE = Path(__file__).resolve().parent
@@ -34,7 +35,9 @@ def build(carbody=None, n_dampers=None, n_springs=None, bushings: int = 1, **val
     ----------
     carbody : ModalTable, optional
         Carbody modes (points ``susp_front``, ``susp_rear``, ``floor_front``,
-        ``floor_centre``, ``floor_rear``); default: the TOML's 8-mode stand-in.
+        ``floor_centre``, ``floor_rear``); default: the TOML's 8-mode stand-in.  The
+        inputs' positions ``x`` come from its rigid ``pitch`` mode (shape x) when it has
+        one (:func:`symrail.vehicle.suspension_positions`).
     n_dampers, n_springs : int, optional
         Elements per bogie (default: the TOML's 2 and 4).
     bushings : int
@@ -50,8 +53,9 @@ def build(carbody=None, n_dampers=None, n_springs=None, bushings: int = 1, **val
     params = suspension_parameters({**susp, **values})
     model = Model("paper_vehicle", "in-plane carbody on front and rear secondary suspensions")
     model.add(ModalBody("carbody", table=table))
+    x = suspension_positions(table, ref)
     for end in ("front", "rear"):
-        model.add(Input(f"z_{end}", x=ref["carbody"]["points"][f"susp_{end}"],
+        model.add(Input(f"z_{end}", x=x[end],
                         description=f"{end} bogie frame vertical displacement [m]"))
     for end in ("front", "rear"):
         model.add(*bogie_suspension(end, f"carbody.susp_{end}", f"z_{end}", params,

@@ -40,7 +40,8 @@ __all__ = ["generate_source", "write_module", "load_model", "build", "model_sour
            "BODY_MARK"]
 
 BODY_MARK = "# ---- body ----\n"
-_RESERVED = {"np", "pi", "sqrt", "exp", "log", "sin", "cos"}  # names the generated code imports
+_RESERVED = {"np", "pi", "sqrt", "exp", "log", "sin", "cos",   # names the generated code
+             "method", "outputs", "f_hz"}                   # imports, and its keywords
 
 
 def _engine_source() -> str:
@@ -187,7 +188,8 @@ def generate_source(model, source: str = "", source_files=()) -> str:
         "",
         "__all__ = ['MODEL', 'DOFS', 'STATES', 'INPUTS', 'INPUT_POSITIONS', 'INPUT_UNITS', "
         "'OUTPUTS', 'OUTPUT_UNITS', 'PARAMETERS', 'UNITS',",
-        "           'DESCRIPTIONS', 'mck', 'output_maps', 'abcd', 'frf', 'to_ss', 'to_frd']",
+        "           'DESCRIPTIONS', 'mck', 'output_maps', 'abcd', 'state_shift', 'frf', 'to_ss',",
+        "           'to_frd']",
         "",
         f"MODEL = {model.name!r}",
         f"DOFS = {_tuple(asm.dofs)}",

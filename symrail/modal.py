@@ -56,6 +56,7 @@ from __future__ import annotations
 import codecs
 import csv
 import json
+import contextvars
 import math
 import re
 import tomllib
@@ -121,10 +122,19 @@ def _name(value, path, where):
     return value
 
 
+_DEFAULTED = contextvars.ContextVar("symrail_modal_defaulted", default=None)
+
+
 def _default_damping(f, damping):
     """The ``damping=`` option for a mode whose file gives none: elastic modes only, since a
-    rigid-body mode (f = 0) has no damping ratio (:class:`~symrail.components.ModalBody`)."""
-    return damping if f > 0 else 0.0
+    rigid-body mode (f = 0) has no damping ratio (:class:`~symrail.components.ModalBody`).
+    Elastic modes left at the unset default are counted, so the reader can say so."""
+    if f > 0:
+        seen = _DEFAULTED.get()
+        if seen is not None:
+            seen.append(f)
+        return damping
+    return 0.0
 
 
 def _mode_values(path, where, f, zeta, mass):
@@ -381,7 +391,7 @@ def _option_number(name, value, allow_zero):
 
 
 def read_modal_table(path, *, format=None, points=None, modes=None, units=None,
-                     length_unit=None, mass_unit=None, damping=0.0, modal_mass=None,
+                     length_unit=None, mass_unit=None, damping=None, modal_mass=None,
                      direction=None, subcase=None) -> ModalTable:
     """Read a modal table (frequencies [Hz], damping, modal masses, shapes) from a file.
 
@@ -404,9 +414,10 @@ def read_modal_table(path, *, format=None, points=None, modes=None, units=None,
         Length unit of the file's shapes (default m).
     mass_unit : {"kg", "t", "g", "lb", "slinch", "slug"}, optional
         Mass unit of the file's modal masses (default kg).
-    damping : float
+    damping : float, optional
         [-] modal damping ratio for elastic modes whose file gives none (UFF: 0 = none);
         rigid-body modes (f = 0) get 0, as :class:`~symrail.components.ModalBody` needs.
+        Not given: such modes are left undamped and a warning says how many.
     modal_mass : float, optional
         Modal mass (file units) for modes whose file gives none (e.g. ``1.0`` for
         mass-normalised shapes); without it such modes are an error.
@@ -432,7 +443,27 @@ def read_modal_table(path, *, format=None, points=None, modes=None, units=None,
     """
     fmt = _format(path, format)
     length, mass = _unit_factors(units, length_unit, mass_unit)
-    damping = _option_number("damping", damping, allow_zero=True)
+    unset = damping is None
+    damping = 0.0 if unset else _option_number("damping", damping, allow_zero=True)
+    token = _DEFAULTED.set([] if unset else None)
+    try:
+        table = _read(path, fmt, damping, modal_mass, direction, subcase, modes, points,
+                      length, mass)
+    finally:
+        defaulted = _DEFAULTED.get()
+        _DEFAULTED.reset(token)
+    if defaulted:
+        import warnings
+        from ._checks import _entry
+        entry, level = _entry("read_modal_table")
+        warnings.warn(f"{entry}: {path}: {len(defaulted)} elastic mode(s) have no damping "
+                      f"ratio in the file and are left undamped (zeta = 0); pass damping=0.02 "
+                      f"(say) to give them one, or damping=0.0 to say undamped is meant",
+                      UserWarning, stacklevel=level)
+    return table
+
+
+def _read(path, fmt, damping, modal_mass, direction, subcase, modes, points, length, mass):
     if modal_mass is not None:
         modal_mass = _option_number("modal_mass", modal_mass, allow_zero=False)
     if fmt in ("uff", "op2"):

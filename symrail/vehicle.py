@@ -18,8 +18,8 @@ from .outputs import Force
 from .params import Parameter
 
 __all__ = ["load_vehicle", "suspension_parameters", "bogie_suspension", "blocked_suspension",
-           "bogie_parameters", "bogie_frame", "primary_suspension", "SECONDARY_KEYS",
-           "BOGIE_KEYS"]
+           "bogie_parameters", "bogie_frame", "primary_suspension", "suspension_positions",
+           "SECONDARY_KEYS", "BOGIE_KEYS"]
 
 _SUSPENSION = {
     "c": ("N s/m", "damping coefficient of every hydraulic damper"),
@@ -66,6 +66,18 @@ def _shared(func, table, values, allowed=()):
 def suspension_parameters(values: dict) -> dict:
     """Shared parameters ``c, kb, ks, cs, ms`` with defaults from ``values`` (SI units)."""
     return _shared("suspension_parameters", _SUSPENSION, values, _COUNTS)
+
+
+def suspension_positions(table, ref: dict) -> dict:
+    """x [m] of the carbody's ``susp_front`` and ``susp_rear`` points: from the carbody
+    table's rigid ``pitch`` mode when it has one (its shape is x, the vehicle TOML's
+    convention: pitch coordinate theta [rad]), so a carbody of other length carries its own
+    geometry into the inputs' positions; else the TOML's ``[carbody.points]``."""
+    names = list(getattr(table, "names", ()))
+    if "pitch" in names and table.frequencies[names.index("pitch")] == 0:
+        i = names.index("pitch")
+        return {end: float(table.phi(f"susp_{end}")[i]) for end in ("front", "rear")}
+    return {end: float(ref["carbody"]["points"][f"susp_{end}"]) for end in ("front", "rear")}
 
 
 def bogie_parameters(values: dict) -> dict:

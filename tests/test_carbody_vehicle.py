@@ -4,6 +4,7 @@ vehicle's FRFs (issue 6): the committed generated/paper_vehicle.py is the refere
 import tomllib
 
 import numpy as np
+import pytest
 
 from conftest import MODELS, _generated
 
@@ -50,3 +51,28 @@ def test_csv_round_trip_is_exact(tmp_path):
     back = read_modal_table(tmp_path / "carbody.csv")
     assert back == table
     np.testing.assert_allclose(_vehicle_frf(back), _generated("paper_vehicle").frf(F), rtol=1e-10)
+
+
+def test_a_longer_carbody_carries_its_own_suspension_positions():
+    # a carbody whose suspension points sit at x = +-9.5 m (analytic beam, pitch shape x):
+    # the inputs' positions follow it, and the centre's bogie-spacing nulls move to
+    # (2k+1) V / (2 d) with d = 19 m (closed form of tests/test_paper.py)
+    import numpy as np
+
+    from symrail.carbody import beam_modal_table
+    from symrail.codegen import build, load_model
+    from symrail.response import track_response
+    pts = {"susp_front": 9.5, "susp_rear": -9.5, "floor_front": 9.5, "floor_centre": 0.0,
+           "floor_rear": -9.5}
+    table = beam_modal_table(L=27.0, mass=4.2e4, f1=9.0, points=pts)
+    model, _ = load_model(MODELS / "paper_vehicle.py", carbody=table)
+    mod = build(model)
+    assert mod.INPUT_POSITIONS == {"z_front": 9.5, "z_rear": -9.5}
+    V = 300 / 3.6
+    fk = (2 * np.arange(3) + 1) * V / (2 * 19.0)
+    H = mod.frf(fk)
+    G = track_response(H, fk, mod.INPUT_POSITIONS, V)
+    assert np.all(np.abs(G[1]) < 1e-9 * np.abs(H[1, 0]))
+    bogies, _ = load_model(MODELS / "bogie_vehicle.py", carbody=table)
+    assert build(bogies).INPUT_POSITIONS == pytest.approx(
+        {"z_w1": 10.75, "z_w2": 8.25, "z_w3": -8.25, "z_w4": -10.75})

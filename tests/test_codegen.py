@@ -330,7 +330,8 @@ def test_to_frd_needs_increasing_frequencies(paper_generated):
 def test_generated_interface_is_read_only_and_listed(paper_generated):
     with pytest.raises(TypeError):
         paper_generated.PARAMETERS["c"] = 1.0          # defaults cannot be changed by accident
-    public = {"mck", "output_maps", "abcd", "frf", "to_ss", "to_frd", "PARAMETERS", "UNITS",
+    public = {"mck", "output_maps", "abcd", "state_shift", "frf", "to_ss", "to_frd",
+              "PARAMETERS", "UNITS",
               "DESCRIPTIONS", "OUTPUT_UNITS", "MODEL", "DOFS", "STATES", "INPUTS", "OUTPUTS",
               "INPUT_POSITIONS", "INPUT_UNITS"}
     assert set(paper_generated.__all__) == public
@@ -371,3 +372,37 @@ def test_ratio_warnings_point_at_the_callers_line_once(paper_generated):
             call()
         assert len(seen) == 1, [str(w.message) for w in seen]
         assert seen[0].filename == __file__, seen[0].filename
+
+
+def test_state_shift_outputs_selection_and_string_parameters():
+    # a mass on a spring and a dashpot to an input: m q'' + c (q' - u') + k (q - u) = 0.
+    # Its velocity state is q' - (c/m) u (symrail.statespace, by hand), so G1 = [0, c/m]
+    # and the physical velocity is z + G1 u
+    from symrail.codegen import build
+    from symrail.components import Dashpot, Input, Mass, Spring
+    from symrail.model import Model
+    from symrail.outputs import Acceleration, Displacement
+    m_, c_, k_ = 10.0, 40.0, 1e3
+    model = Model("shift")
+    model.add(Input("u"), Mass("body", m=m_), Spring("k", a="body", b="u", k=k_),
+              Dashpot("c", a="body", b="u", c=c_), Displacement("z", at="body"),
+              Acceleration("a", at="body"))
+    mod = build(model)
+    G1 = mod.state_shift()
+    shift = dict(zip(mod.STATES, G1[:, 0]))
+    assert shift == pytest.approx({"body": 0.0, "body_dot": c_ / m_}, abs=1e-12)
+    # the acceleration feels c u' / m directly: no proper state space with it, but
+    # without it there is one, and the message says how
+    with pytest.raises(ValueError, match=r"'a' depends on derivative 1.*outputs=\["):
+        mod.to_ss()
+    ss = mod.to_ss(outputs=["z"])
+    assert ss.output_labels == ["z"] and ss.nstates == 2
+    w = 2 * np.pi * 1.3
+    want = (c_ * 1j * w + k_) / (-m_ * w ** 2 + c_ * 1j * w + k_)
+    assert complex(np.squeeze(ss(1j * w))) == pytest.approx(want, rel=1e-12)
+    with pytest.raises(ValueError, match="unknown \\['zz'\\]"):
+        mod.to_ss(outputs=["zz"])
+    with pytest.raises(TypeError, match="real number"):
+        mod.frf([1.0], c_c="40")
+    with pytest.raises(TypeError, match="real number"):
+        mod.frf([1.0], c_c=np.array(["40", "50"]))

@@ -95,10 +95,10 @@ def test_excel_csv_with_byte_order_mark_and_a_semicolon_hint(tmp_path):
     assert table.names == ("bounce",) and table.points == ("p1",)
     doc = '{"modes": [{"name": "b", "f": 1.5, "modal_mass": 2.0, "phi": {"p": 1.0}}]}'
     (tmp_path / "bom.json").write_bytes(b"\xef\xbb\xbf" + doc.encode())
-    assert read_modal_table(tmp_path / "bom.json").frequencies[0] == 1.5
+    assert read_modal_table(tmp_path / "bom.json", damping=0.0).frequencies[0] == 1.5
     toml = '[[modes]]\nname = "b"\nf = 2.5\nmodal_mass = 2.0\nphi = { p = 1.0 }\n'
     (tmp_path / "bom.toml").write_bytes(b"\xef\xbb\xbf" + toml.encode())
-    assert read_modal_table(tmp_path / "bom.toml").frequencies[0] == 2.5
+    assert read_modal_table(tmp_path / "bom.toml", damping=0.0).frequencies[0] == 2.5
     (tmp_path / "semi.csv").write_text(text.replace(",", ";"))
     with pytest.raises(ModalFileError, match=r"semi\.csv: line 1 \(header\): .*semicolon-sep"):
         read_modal_table(tmp_path / "semi.csv")
@@ -170,7 +170,8 @@ def test_uff_reader(tmp_path):
     np.testing.assert_allclose(table.modal_masses, [12.5, 7.0], rtol=1e-12)
     np.testing.assert_allclose(table.damping, [0.02, 0.05], rtol=1e-12)   # 0 in file = none
     np.testing.assert_allclose(table.shapes, [[7, 14], [8, 16], [9, 18]], rtol=1e-12)  # r3
-    side = read_modal_table(path, direction="-y", points={102: "mid"}, modes=[1])
+    side = read_modal_table(path, direction="-y", points={102: "mid"}, modes=[1],
+                            damping=0.05)
     np.testing.assert_allclose(side.shapes, [[-10.0]], rtol=1e-12)            # -r2, mode 2
     assert side.points == ("mid",) and side.names == ("mode_2",)
 
@@ -271,7 +272,8 @@ def test_op2_mass_normalised_mm_tonne(monkeypatch):
     monkeypatch.setattr(modal_op2, "_load", lambda path: op2_object(m_mm, k_mm, with_lama=False))
     with pytest.raises(ModalFileError, match=r"model\.op2: eigenvalues: .*modal_mass=1.0"):
         read_modal_table("model.op2")
-    again = read_modal_table("model.op2", units="mm-t-s", modal_mass=1.0, modes=["mode_3"])
+    again = read_modal_table("model.op2", units="mm-t-s", modal_mass=1.0, modes=["mode_3"],
+                             damping=0.02)
     np.testing.assert_allclose(again.shapes[:, 0], table.shapes[:, 2], rtol=1e-6)
 
 
@@ -308,7 +310,7 @@ def test_hostile_values_and_names_rejected(tmp_path, text):
         path.write_text(content)
         if role == "name" and text == "1e999":
             # a plain identifier-like name is harmless text: kept verbatim, never a number
-            table = read_modal_table(path)
+            table = read_modal_table(path, damping=0.0)
             assert "1e999" in table.names + table.points
             continue
         expected = r"(non-numeric|non-finite|invalid name|TOML syntax|line \d+ column)"
@@ -418,3 +420,17 @@ def test_rotation_detection_is_sign_free_and_refuses_a_mix(tmp_path):
             mode["phi"] = {p: 1.0 + v for p, v in x.items()}
     path.write_text(json.dumps(doc))
     assert read_modal_table(path).rotations is None
+
+
+def test_elastic_modes_without_damping_in_the_file_warn_unless_damping_is_given(tmp_path):
+    path = tmp_path / "nozeta.csv"
+    path.write_text("mode,f_hz,modal_mass,p1\nbounce,0,40000,1\nbend,10,40000,0.5\n")
+    with pytest.warns(UserWarning, match=r"nozeta\.csv: 1 elastic mode\(s\) .*undamped"):
+        table = read_modal_table(path)
+    assert list(table.damping) == [0.0, 0.0]
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert list(read_modal_table(path, damping=0.0).damping) == [0.0, 0.0]
+        assert list(read_modal_table(path, damping=0.02).damping) == [0.0, 0.02]
+        read_modal_table(REFERENCE)                  # every mode has its zeta: silent

@@ -71,12 +71,12 @@ def test_real_op2_frequencies_masses_and_units():
 def test_real_op2_shapes_match_the_binary_records():
     needs_pynastran()
     modes, eigns, grids, data = nastran_raw.eigenvectors(ASSEMBLE)
-    table = read_modal_table(ASSEMBLE, units="in-lbf-s")
+    table = read_modal_table(ASSEMBLE, units="in-lbf-s", damping=0.0)
     assert table.points == tuple(str(g) for g in grids) and len(grids) == 35
     np.testing.assert_allclose(table.shapes, data[:, :, 2].T * INCH, rtol=1e-6, atol=0)
-    down = read_modal_table(ASSEMBLE, units="in-lbf-s", direction="-z")
+    down = read_modal_table(ASSEMBLE, units="in-lbf-s", direction="-z", damping=0.0)
     np.testing.assert_array_equal(down.shapes, -table.shapes)
-    side = read_modal_table(ASSEMBLE, direction="x")                  # file units, t1
+    side = read_modal_table(ASSEMBLE, direction="x", damping=0.0)     # file units, t1
     np.testing.assert_allclose(side.shapes, data[:, :, 0].T, rtol=1e-6, atol=0)
     # the receptance residue phi_p phi_r / m [1/kg] does not depend on the unit system
     in_file = data[:, 0, 2] * data[:, 5, 2] / 1.0 * INCH**2 / SLINCH
@@ -88,7 +88,7 @@ def test_real_op2_point_and_mode_selection():
     needs_pynastran()
     modes, eigns, grids, data = nastran_raw.eigenvectors(ASSEMBLE)
     table = read_modal_table(ASSEMBLE, units="in-lbf-s", points={27: "rear", 3: "front"},
-                             modes=["mode_7", "mode_9"])
+                             modes=["mode_7", "mode_9"], damping=0.0)
     assert table.points == ("rear", "front") and table.names == ("mode_7", "mode_9")
     col = {g: i for i, g in enumerate(grids)}
     np.testing.assert_allclose(table.phi("front"), data[[6, 8], col[3], 2] * INCH, rtol=1e-6)
@@ -101,7 +101,7 @@ def test_real_op2_without_eigenvalue_table_needs_modal_mass():
     needs_pynastran()
     with pytest.raises(ModalFileError, match=r"inboard\.op2: eigenvalues: .*modal_mass=1\.0"):
         read_modal_table(INBOARD)
-    table = read_modal_table(INBOARD, units="in-lbf-s", modal_mass=1.0)
+    table = read_modal_table(INBOARD, units="in-lbf-s", modal_mass=1.0, damping=0.0)
     n, lam, cycles, gen_mass = nastran_raw.f06_eigenvalues(DATA / "inboard_eigenvalues.f06")
     np.testing.assert_allclose(table.frequencies, cycles, rtol=1e-6)
     assert table.points == ("4", "16")
@@ -117,7 +117,7 @@ def test_real_op2_carbody_in_a_model_matches_a_modal_solve_in_file_units():
     from symrail.outputs import Displacement
     keep = list(range(N_RIGID, N_RIGID + 6))                       # six elastic modes
     table = read_modal_table(ASSEMBLE, units="in-lbf-s", points={3: "p", 27: "r"},
-                             modes=keep)
+                             modes=keep, damping=0.0)
     k_si = 2.0e5                                                    # [N/m], the test's choice
     model = Model("nastran_on_spring")
     model.add(ModalBody("structure", table=table), Input("z"),
