@@ -3,7 +3,7 @@
 # model-sha256: da52448f6727fc4026650f1b0ae26a04af439267b64c8d3b4ad9c654ebadcc6e
 # sources: bogie_vehicle.py reference-vehicle.toml bogie-vehicle.toml
 # sources-sha256: 1880d441609774a3c34c15cced3ab7e967812f4a6bb870bd86a6a2b5b08d896d
-# body-sha256: d70eb0b3978a5ed8bb33f7f644e9a86c48e7aa0cef975d79d308b37df831f4cd
+# body-sha256: a86c8d27c6534da330322cc5493c26390643249075fc5605e23bac613669bb46
 # ---- body ----
 """bogie_vehicle: in-plane carbody on two bogie frames with primary and secondary suspensions, four wheelset inputs
 
@@ -536,7 +536,7 @@ def _values(params, scalar=False):
                 isinstance(v, np.ndarray) and v.dtype.kind in "bUSO"):
             raise TypeError(f"{MODEL}: parameter {name!r} must be a real number, got {v!r}")
         if type(v) is float and (0.0 < v < _INF or (v == 0.0 and name in _NONNEGATIVE)):
-            if v > 1.0 and name in _RATIOS:
+            if v > 1.0 and name in _RATIOS and name in params:    # the caller's value
                 _ratio_warning(name, v)
             values.append(v)
             continue
@@ -558,7 +558,7 @@ def _values(params, scalar=False):
             need = ">= 0" if name in _NONNEGATIVE else "> 0"
             raise ValueError(f"{MODEL}: parameter {name!r} [{UNITS[name]}] must be {need}, "
                              f"got {v!r}")
-        if name in _RATIOS and np.any(arr > 1.0):
+        if name in _RATIOS and name in params and np.any(arr > 1.0):
             _ratio_warning(name, v)
         if scalar and arr.ndim:
             raise ValueError(f"{MODEL}: parameter {name!r} must be a scalar here (one system), "
@@ -794,7 +794,8 @@ def frf(f_hz, method="auto", **params):
     -------
     ndarray, complex
         Shape ``(*batch, n_outputs, n_inputs, n_f)`` (python-control's order),
-        in the outputs' units (``OUTPUT_UNITS``) per metre of input (e.g. [m/s^2 / m]).
+        in the outputs' units (``OUTPUT_UNITS``) per unit of input (``INPUT_UNITS``: m of
+        displacement, N of actuator force; e.g. [m/s^2 / m]).
 
     Notes
     -----

@@ -3,7 +3,7 @@
 # model-sha256: 1c771e13d036c1e369b937e2db432f69c9db235a80180e89d27e6ef50c8d432f
 # sources: damper.py reference-vehicle.toml
 # sources-sha256: d1a77c108a24a872b8eef5aae99b501df288ee9d20561190f9abec8c411b47e5
-# body-sha256: f948ec92c29c79b75c0a8441fa055be73d0a0bbc884610e8417034676ecbf68d
+# body-sha256: 3857e3c1bc652c401d911b2f229800f976731f1457dfcd7f18145ef0050e514e
 # ---- body ----
 """damper: 1 hydraulic damper(s) and 0 coil spring(s) between a blocked carbody and a driven bogie
 
@@ -238,7 +238,7 @@ def _values(params, scalar=False):
                 isinstance(v, np.ndarray) and v.dtype.kind in "bUSO"):
             raise TypeError(f"{MODEL}: parameter {name!r} must be a real number, got {v!r}")
         if type(v) is float and (0.0 < v < _INF or (v == 0.0 and name in _NONNEGATIVE)):
-            if v > 1.0 and name in _RATIOS:
+            if v > 1.0 and name in _RATIOS and name in params:    # the caller's value
                 _ratio_warning(name, v)
             values.append(v)
             continue
@@ -260,7 +260,7 @@ def _values(params, scalar=False):
             need = ">= 0" if name in _NONNEGATIVE else "> 0"
             raise ValueError(f"{MODEL}: parameter {name!r} [{UNITS[name]}] must be {need}, "
                              f"got {v!r}")
-        if name in _RATIOS and np.any(arr > 1.0):
+        if name in _RATIOS and name in params and np.any(arr > 1.0):
             _ratio_warning(name, v)
         if scalar and arr.ndim:
             raise ValueError(f"{MODEL}: parameter {name!r} must be a scalar here (one system), "
@@ -496,7 +496,8 @@ def frf(f_hz, method="auto", **params):
     -------
     ndarray, complex
         Shape ``(*batch, n_outputs, n_inputs, n_f)`` (python-control's order),
-        in the outputs' units (``OUTPUT_UNITS``) per metre of input (e.g. [m/s^2 / m]).
+        in the outputs' units (``OUTPUT_UNITS``) per unit of input (``INPUT_UNITS``: m of
+        displacement, N of actuator force; e.g. [m/s^2 / m]).
 
     Notes
     -----

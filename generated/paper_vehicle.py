@@ -3,7 +3,7 @@
 # model-sha256: 72f78205e258688383d9276391abfe676d880741f5f0bf89ac3ad14fe2eb6159
 # sources: paper_vehicle.py reference-vehicle.toml
 # sources-sha256: dc8299e5da7dfe913844736e6857c62f68b7cdf2a4009e36d0e5db48c0573ba8
-# body-sha256: a78251f8ba428069f19b5172763061cc0eac57e876f0bf3ad29add82dc846036
+# body-sha256: 530ef1337a3a0491b991fd6e50875d48be1ee27f4fc01f6901ea35e1554528d9
 # ---- body ----
 """paper_vehicle: in-plane carbody on front and rear secondary suspensions
 
@@ -482,7 +482,7 @@ def _values(params, scalar=False):
                 isinstance(v, np.ndarray) and v.dtype.kind in "bUSO"):
             raise TypeError(f"{MODEL}: parameter {name!r} must be a real number, got {v!r}")
         if type(v) is float and (0.0 < v < _INF or (v == 0.0 and name in _NONNEGATIVE)):
-            if v > 1.0 and name in _RATIOS:
+            if v > 1.0 and name in _RATIOS and name in params:    # the caller's value
                 _ratio_warning(name, v)
             values.append(v)
             continue
@@ -504,7 +504,7 @@ def _values(params, scalar=False):
             need = ">= 0" if name in _NONNEGATIVE else "> 0"
             raise ValueError(f"{MODEL}: parameter {name!r} [{UNITS[name]}] must be {need}, "
                              f"got {v!r}")
-        if name in _RATIOS and np.any(arr > 1.0):
+        if name in _RATIOS and name in params and np.any(arr > 1.0):
             _ratio_warning(name, v)
         if scalar and arr.ndim:
             raise ValueError(f"{MODEL}: parameter {name!r} must be a scalar here (one system), "
@@ -740,7 +740,8 @@ def frf(f_hz, method="auto", **params):
     -------
     ndarray, complex
         Shape ``(*batch, n_outputs, n_inputs, n_f)`` (python-control's order),
-        in the outputs' units (``OUTPUT_UNITS``) per metre of input (e.g. [m/s^2 / m]).
+        in the outputs' units (``OUTPUT_UNITS``) per unit of input (``INPUT_UNITS``: m of
+        displacement, N of actuator force; e.g. [m/s^2 / m]).
 
     Notes
     -----

@@ -3,7 +3,7 @@
 # model-sha256: badf1380da7a0a50a4cb1facd34304f5c31e7d71a132c98b12f14860e2f71faf
 # sources: secondary_suspension.py reference-vehicle.toml
 # sources-sha256: aca79501eb497e81bba329ad1d6e28d0a0a363e0c82ce10c8c453fb0d5c006a2
-# body-sha256: db35a98ec2755e690ddfff7ae4600171dabbe537fc85eed45a7bc744c637f8a5
+# body-sha256: e42bc9bebd11e0dab58235e83fa25431394762fa619bdd96767f1a3eba7d1047
 # ---- body ----
 """secondary_suspension: 2 hydraulic damper(s) and 4 coil spring(s) between a blocked carbody and a driven bogie
 
@@ -319,7 +319,7 @@ def _values(params, scalar=False):
                 isinstance(v, np.ndarray) and v.dtype.kind in "bUSO"):
             raise TypeError(f"{MODEL}: parameter {name!r} must be a real number, got {v!r}")
         if type(v) is float and (0.0 < v < _INF or (v == 0.0 and name in _NONNEGATIVE)):
-            if v > 1.0 and name in _RATIOS:
+            if v > 1.0 and name in _RATIOS and name in params:    # the caller's value
                 _ratio_warning(name, v)
             values.append(v)
             continue
@@ -341,7 +341,7 @@ def _values(params, scalar=False):
             need = ">= 0" if name in _NONNEGATIVE else "> 0"
             raise ValueError(f"{MODEL}: parameter {name!r} [{UNITS[name]}] must be {need}, "
                              f"got {v!r}")
-        if name in _RATIOS and np.any(arr > 1.0):
+        if name in _RATIOS and name in params and np.any(arr > 1.0):
             _ratio_warning(name, v)
         if scalar and arr.ndim:
             raise ValueError(f"{MODEL}: parameter {name!r} must be a scalar here (one system), "
@@ -577,7 +577,8 @@ def frf(f_hz, method="auto", **params):
     -------
     ndarray, complex
         Shape ``(*batch, n_outputs, n_inputs, n_f)`` (python-control's order),
-        in the outputs' units (``OUTPUT_UNITS``) per metre of input (e.g. [m/s^2 / m]).
+        in the outputs' units (``OUTPUT_UNITS``) per unit of input (``INPUT_UNITS``: m of
+        displacement, N of actuator force; e.g. [m/s^2 / m]).
 
     Notes
     -----

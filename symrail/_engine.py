@@ -149,7 +149,7 @@ def _values(params, scalar=False):
                 isinstance(v, np.ndarray) and v.dtype.kind in "bUSO"):
             raise TypeError(f"{MODEL}: parameter {name!r} must be a real number, got {v!r}")
         if type(v) is float and (0.0 < v < _INF or (v == 0.0 and name in _NONNEGATIVE)):
-            if v > 1.0 and name in _RATIOS:
+            if v > 1.0 and name in _RATIOS and name in params:    # the caller's value
                 _ratio_warning(name, v)
             values.append(v)
             continue
@@ -171,7 +171,7 @@ def _values(params, scalar=False):
             need = ">= 0" if name in _NONNEGATIVE else "> 0"
             raise ValueError(f"{MODEL}: parameter {name!r} [{UNITS[name]}] must be {need}, "
                              f"got {v!r}")
-        if name in _RATIOS and np.any(arr > 1.0):
+        if name in _RATIOS and name in params and np.any(arr > 1.0):
             _ratio_warning(name, v)
         if scalar and arr.ndim:
             raise ValueError(f"{MODEL}: parameter {name!r} must be a scalar here (one system), "
@@ -407,7 +407,8 @@ def frf(f_hz, method="auto", **params):
     -------
     ndarray, complex
         Shape ``(*batch, n_outputs, n_inputs, n_f)`` (python-control's order),
-        in the outputs' units (``OUTPUT_UNITS``) per metre of input (e.g. [m/s^2 / m]).
+        in the outputs' units (``OUTPUT_UNITS``) per unit of input (``INPUT_UNITS``: m of
+        displacement, N of actuator force; e.g. [m/s^2 / m]).
 
     Notes
     -----

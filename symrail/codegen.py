@@ -34,7 +34,6 @@ import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
 
 from . import __version__
-from .components import Input
 
 __all__ = ["generate_source", "write_module", "load_model", "build", "model_sources",
            "BODY_MARK"]
@@ -161,8 +160,7 @@ def generate_source(model, source: str = "", source_files=()) -> str:
               + [asm.dofs[i] for i in DD])
     N, no = len(asm.index), len(model.outputs)
     Pm = model.parameters()
-    x_in = {c.name: c.x for c in model.components if isinstance(c, Input)}
-    u_in = model.input_units
+    x_in, u_in = model.input_positions, model.input_units
     body = [
         f'"""{model.name}: {model.description or "generated symrail model"}',
         "",
@@ -196,7 +194,7 @@ def generate_source(model, source: str = "", source_files=()) -> str:
         f"STATES = {_tuple(states)}",
         f"INPUTS = {_tuple(asm.inputs)}",
         "INPUT_POSITIONS = {",
-        *[f"    {u!r}: {x_in.get(u)!r}," for u in asm.inputs],
+        *[f"    {u!r}: {x_in[u]!r}," for u in asm.inputs],
         "}",
         "INPUT_UNITS = {",
         *[f"    {u!r}: {u_in[u]!r}," for u in asm.inputs],

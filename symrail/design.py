@@ -14,8 +14,8 @@ any number of inputs delayed by their ``INPUT_POSITIONS``,
   estimate (:func:`symrail.comfort.stationary_p95`, ``method="chi2"``);
 - ``"Wz"``: Sperling's ride index [-] over 0.5-30 Hz (:func:`symrail.comfort.sperling`).
 
-:func:`optimize` searches ``c`` and ``kb`` (and the coil-spring surge mass
-``ms`` with ``surge=True``) inside bounds: a batched grid in log-parameters
+:func:`optimize` searches the parameters of its ``bounds`` (``c`` and ``kb``, and the
+coil-spring surge mass ``ms`` with ``surge=True``, or any others) inside them: a batched grid in log-parameters
 first (one ``frf`` call per chunk of parameter sets), then Nelder-Mead
 (:func:`scipy.optimize.minimize`, bounded) from the best grid point, on
 log-parameters scaled to [0, 1].  The max over points is not smooth, hence

@@ -54,9 +54,9 @@ with ``modal_mass = 40`` in mm-t-s becomes ``phi = 1e-3`` and
 from __future__ import annotations
 
 import codecs
+import contextvars
 import csv
 import json
-import contextvars
 import math
 import re
 import tomllib

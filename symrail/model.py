@@ -89,6 +89,12 @@ class Model:
         return tuple(c.name for c in self.components if isinstance(c, (Input, Actuator)))
 
     @property
+    def input_positions(self) -> dict:
+        """Input name -> x [m] where it meets the track (``Input(x=...)``), or None."""
+        return {c.name: getattr(c, "x", None) for c in self.components
+                if isinstance(c, (Input, Actuator))}
+
+    @property
     def input_units(self) -> dict:
         """Input name -> SI unit: "m" (an Input's displacement), "N" (an Actuator's force)."""
         return {c.name: "N" if isinstance(c, Actuator) else "m" for c in self.components
@@ -158,8 +164,8 @@ class Model:
                              f"elements, a Mass or a ModalBody)")
         if not self.inputs:
             raise ModelError(f"Model {self.name!r}: no inputs; symrail models are driven by "
-                             f"prescribed displacements (add an Input and join an element "
-                             f"to it)")
+                             f"prescribed displacements or actuator forces (add an Input "
+                             f"and join an element to it, or an Actuator)")
         params = self.parameters()
         self._check_symbols(params)
         valid = self.terminal_names()

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["figure", "suptitle", "stiffness_panel", "psd_panel", "save"]
+__all__ = ["figure", "suptitle", "stiffness_panel", "psd_panel", "share_y", "save"]
 
 
 def figure(nrows=1, ncols=1, width_ratios=None, height_ratios=None, **kwargs):

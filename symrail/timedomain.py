@@ -298,7 +298,7 @@ def simulate(module_or_ss, t, z_front, z_rear, oversample=4, **params):
         (accelerations [m/s^2]).
     """
     sys = _system(module_or_ss, params)
-    _time_axis("simulate", t, oversample)
+    tt, m = _time_axis("simulate", t, oversample)
     if sys.ninputs != 2:
         raise ValueError(f"simulate: the system has {sys.ninputs} inputs, expected 2 "
                          "(z_front, z_rear); use simulate_inputs for any number")
@@ -307,8 +307,7 @@ def simulate(module_or_ss, t, z_front, z_rear, oversample=4, **params):
             hint = (" (a realisation made without pivot_pitch has no rear input: pass "
                     "pivot_pitch to track_realisation)" if name == "z_rear" else "")
             raise ValueError(f"simulate: {name} is None{hint}")
-    return _simulate("simulate", sys, t, (("z_front", z_front), ("z_rear", z_rear)),
-                     oversample)
+    return _simulate("simulate", sys, tt, m, (("z_front", z_front), ("z_rear", z_rear)))
 
 
 def simulate_inputs(module_or_ss, t, u, oversample=4, **params):
@@ -316,7 +315,7 @@ def simulate_inputs(module_or_ss, t, u, oversample=4, **params):
     one row per input in the model's input order (e.g. ``Realisation.at_positions(
     module.INPUT_POSITIONS, speed)``).  Returns ``(n_out, n_t)``."""
     sys = _system(module_or_ss, params)
-    _time_axis("simulate_inputs", t, oversample)
+    tt, m = _time_axis("simulate_inputs", t, oversample)
     try:
         rows = np.asarray(u, dtype=float)
     except (TypeError, ValueError):
@@ -326,7 +325,7 @@ def simulate_inputs(module_or_ss, t, u, oversample=4, **params):
         raise ValueError(f"simulate_inputs: u has shape {rows.shape}, expected "
                          f"({sys.ninputs}, n_t): one row per input of the system")
     names = list(getattr(sys, "input_labels", None) or [f"u[{i}]" for i in range(len(rows))])
-    return _simulate("simulate_inputs", sys, t, list(zip(names, rows)), oversample)
+    return _simulate("simulate_inputs", sys, tt, m, list(zip(names, rows)))
 
 
 def _time_axis(func, t, oversample):
@@ -344,8 +343,8 @@ def _time_axis(func, t, oversample):
     return tt, int(oversample)
 
 
-def _simulate(func, sys, t, named_inputs, oversample):
-    tt, m = _time_axis(func, t, oversample)
+def _simulate(func, sys, tt, m, named_inputs):
+    """Stack the inputs (checked against the checked times ``tt``) and run the hold."""
     u = []
     for name, z in named_inputs:
         arr = np.asarray(z, dtype=float)

@@ -406,3 +406,27 @@ def test_state_shift_outputs_selection_and_string_parameters():
         mod.frf([1.0], c_c="40")
     with pytest.raises(TypeError, match="real number"):
         mod.frf([1.0], c_c=np.array(["40", "50"]))
+
+
+def test_a_default_ratio_above_one_does_not_warn_on_every_call():
+    # the warning is for a value the caller types; a model's own default (here 1.5, built
+    # on purpose) warns once, when its table is made, not at every frf call
+    import warnings
+
+    from symrail.codegen import build
+    from symrail.components import Input, ModalBody, Spring
+    from symrail.modaltable import ModalTable
+    from symrail.model import Model
+    from symrail.outputs import Displacement
+    with pytest.warns(UserWarning, match="percentages"):
+        table = ModalTable(("m1",), (5.0,), (1.5,), (1.0,), ("p",), [[1.0]])
+    model = Model("overdamped")
+    model.add(Input("u"), ModalBody("b", table=table), Spring("k", a="b.p", b="u", k=1.0),
+              Displacement("z", at="b.p"))
+    mod = build(model)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        mod.frf([1.0])
+        mod.to_ss()
+    with pytest.warns(UserWarning, match="zeta_b_m1"):
+        mod.frf([1.0], zeta_b_m1=1.5)
