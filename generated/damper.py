@@ -5,7 +5,7 @@
 # model-sha256: 1c771e13d036c1e369b937e2db432f69c9db235a80180e89d27e6ef50c8d432f
 # sources: ["damper.py", "reference-vehicle.toml"]
 # sources-sha256: d1a77c108a24a872b8eef5aae99b501df288ee9d20561190f9abec8c411b47e5
-# file-sha256: 43ac87ab74787029d6e9a70bea9cb92800d0bc694d5c51bee6522011442b80c4
+# file-sha256: 633768899d986e94531fc020631793a5b7d7aa4e71e5ba965ad89d556fbee738
 # ---- body ----
 """damper: 1 hydraulic damper(s) and 0 coil spring(s) between a blocked carbody and a driven bogie
 
@@ -120,9 +120,10 @@ def _local_sens(_shape, c, kb):
 # ---------------------------------------------------------------------------
 
 
-def _mck_raw(shape, *p):
-    """Global second-order matrices and output maps: ``L^T H L`` per matrix."""
-    HM, HC, HK = _local_raw(shape, *p)
+def _mck_raw(shape, *p, local=None):
+    """Global second-order matrices and output maps: ``L^T H L`` per matrix (``local``:
+    the local matrices ``_local_raw(shape, *p)``, when already evaluated)."""
+    HM, HC, HK = _local_raw(shape, *p) if local is None else local
     LT = _L.T
     M, C, K = (LT @ H @ _L for H in (HM, HC, HK))
     n = len(DOFS)
@@ -928,9 +929,9 @@ def frf(f_hz, method="auto", **params):
     if isinstance(method, dict):
         raise TypeError(f"{MODEL}: frf's second argument is method; parameters are keywords: "
                         f"frf(f_hz, **{method!r}) or frf(f_hz, name=value)")
-    if method not in ("auto", "residue", "direct"):
-        raise ValueError(f"{MODEL}: method must be 'auto', 'residue' or 'direct', "
-                         f"got {method!r}")
+    if method not in ("auto", "condensed", "residue", "direct"):
+        raise ValueError(f"{MODEL}: method must be 'auto', 'condensed', 'residue' or "
+                         f"'direct', got {method!r}")
     f = _frequencies(f_hz)
     p, shape = _values(params)
     return _evaluate(f, p, shape, method)
@@ -984,7 +985,8 @@ def _frf(f, p, shape, method="auto", index=None, full=None):
     at = _where(index, shape if full is None else full)
     with np.errstate(all="ignore"):      # every overflow, x/0 and 0/0 is checked for below
         s = 2j * np.pi * f
-        mck = _mck(shape, p)
+        local = _local(shape, p)
+        mck = _mck(shape, p, local)
         *mats, Y = mck
         every = method == "auto" and f.size <= _SMALL_GRID
         probe = np.arange(f.size) if every else _probe_index(f)
@@ -1006,6 +1008,24 @@ def _frf(f, p, shape, method="auto", index=None, full=None):
             H = _direct(s, mats, Y, at)
             _require_finite_response(H, f, p, shape, at)
             return H, est
+        wide = method == "condensed" or method == "auto" and len(STATES) > _CONDENSED_FROM
+        st = _structure(local) if wide else None
+        if st is not None:
+            H = _condensed_checked(s, local, mats, Y, st, at)
+            bad = ~(_residue_error(H, ref, probe) < 1e-10)
+            if not np.any(bad):
+                return H, est
+            if method == "condensed":
+                k = int(np.argmax(np.reshape(bad, -1)))
+                raise ValueError(f"{MODEL}: method='condensed' is not accurate for "
+                                 f"{_the_set(at, k)} against the direct solve at f = "
+                                 f"{[float(x) for x in f[probe]]} Hz (tolerance 1e-10); "
+                                 f"method='auto' falls back to the residue sum there")
+        elif method == "condensed":
+            raise ValueError(f"{MODEL}: method='condensed' needs bodies with diagonal "
+                             f"matrices and components whose internal dofs are not coupled "
+                             f"to each other, acting through at most {_MAX_ATTACH} attachment "
+                             f"coordinates; this model is not of that form (use 'auto')")
         try:
             A, B, _, _, Cp, Dp, _, _ = _ss_raw(shape, *p, mck=mck, full=False)
         except ValueError:
@@ -1048,6 +1068,378 @@ def _residue_error(H, ref, probe):
              + 1e-12 * np.max(mag, axis=(-3, -2, -1), keepdims=True) + 1e-300)
     return np.max(np.abs(H[..., probe] - ref) / scale, axis=(-3, -2, -1))
 
+
+# ---- the condensed path ---------------------------------------------------------------
+# Bodies whose own matrices are diagonal (modal carbodies, rigid bodies) keep their dofs;
+# every other dof belongs to a component (a damper's node, a spring's surge mass) and is
+# condensed at each frequency, exactly and elementwise, as no two of them are coupled.
+# What the components leave on the bodies is low rank: it acts through a few attachment
+# coordinates a = U q_B (the distinct rows of L that the components see), so the bodies'
+# dynamic stiffness D + U^T W(s) U is solved with the push-through form of the Woodbury
+# identity, an r x r solve per frequency (r = 2 for the reference vehicle).  A first-order
+# bound on the rounding of every step is carried along; at a frequency where it exceeds
+# _BOUND (an undamped body mode at resonance, a near-singular pivot) the direct solve is used.
+
+_MAX_ATTACH = 3          # attachment coordinates beyond which the residue path is taken
+_BOUND = 1e-11           # error bound accepted at a frequency (the contract is 1e-10)
+_CONDENSED_FROM = 40     # auto condenses above this many states (measured crossover: a
+                         # 16-mode carbody, 52 states; the reference vehicle, 36, is 1.1x
+                         # faster by the residue sum; benchmarks/run.py section 2c)
+_STRUCTURES = {}         # pattern of the local matrices -> structure (or None)
+
+
+def _blocks(pattern):
+    """Groups of local coordinates coupled by the local matrices (a component's, a mode's)."""
+    label = np.full(pattern.shape[0], -1)
+    groups = []
+    for i in range(pattern.shape[0]):
+        if label[i] >= 0:
+            continue
+        label[i], stack, group = len(groups), [i], [i]
+        while stack:
+            for j in np.flatnonzero(pattern[stack.pop()]):
+                if label[j] < 0:
+                    label[j] = len(groups)
+                    stack.append(j)
+                    group.append(j)
+        groups.append(np.sort(np.array(group)))
+    return groups
+
+
+def _structure_of(pattern):
+    """The condensed path's index maps for a pattern of the local matrices, or None."""
+    n = len(DOFS)
+    m = _L.shape[1] - n
+    pattern = pattern | pattern.T
+    body_loc, body_dof, comp = [], [], []
+    for g in _blocks(pattern):
+        Lg = _L[g]
+        dofs = np.argmax(Lg != 0, axis=1)
+        one = (np.count_nonzero(Lg, axis=1) == 1) & (Lg[np.arange(g.size), dofs] == 1.0)
+        diag = not np.any(pattern[np.ix_(g, g)] & ~np.eye(g.size, dtype=bool))
+        if diag and np.all(one) and np.all(dofs < n) and np.unique(dofs).size == g.size:
+            body_loc += list(g)
+            body_dof += list(dofs)
+        else:
+            comp.append(g)
+    B = np.unique(np.array(body_dof, int))
+    inner = np.setdiff1d(np.arange(n), B)
+    if not comp:
+        return None
+    cl = np.concatenate(comp)
+    LB = _L[cl][:, B]
+    U, cols = [], []
+    for k in range(cl.size):
+        row = LB[k]
+        for j, u in enumerate(U):
+            if np.array_equal(row, u) or np.array_equal(row, -u):
+                cols.append((j, 1.0 if np.array_equal(row, u) else -1.0))
+                break
+        else:
+            if not np.any(row):
+                cols.append(None)
+                continue
+            if len(U) == _MAX_ATTACH:
+                return None
+            U.append(row.copy())
+            cols.append((len(U) - 1, 1.0))
+    r, nI = len(U), inner.size
+    G = np.zeros((cl.size, r))
+    for k, c in enumerate(cols):
+        if c is not None:
+            G[k, c[0]] = c[1]
+    T = np.hstack([G, _L[cl][:, inner], _L[cl][:, n:]])
+    pt = (abs(T).T @ pattern[np.ix_(cl, cl)] @ abs(T)) > 0      # pattern of T^T H T
+    a_, i_, u_ = np.arange(r), r + np.arange(nI), r + nI + np.arange(m)
+    if np.any(pt[np.ix_(i_, i_)] & ~np.eye(nI, dtype=bool)):
+        return None                          # two internal dofs coupled: not elementwise
+    pa, pi = np.nonzero(pt[np.ix_(a_, i_)].T)[::-1]            # attachment-internal pairs
+    qi, qu = np.nonzero(pt[np.ix_(i_, u_)])                     # internal-input pairs
+    kinds = {}                   # internal dofs with the same pairs may be merged
+    for i in range(nI):
+        kinds.setdefault((tuple(pa[pi == i]), tuple(qu[qi == i])), []).append(i)
+    sel = np.zeros((len(body_loc), B.size))
+    sel[np.arange(len(body_loc)), np.searchsorted(B, body_dof)] = 1.0
+    return {"B": B, "I": inner, "r": r, "m": m, "U": np.array(U).reshape(r, B.size),
+            "T": T, "cl": cl, "body_loc": np.array(body_loc, int), "sel": sel,
+            "pa": pa, "pi": pi, "qi": qi, "qu": qu,
+            "kinds": [(np.array(v), np.flatnonzero(pi == v[0]), np.flatnonzero(qi == v[0]))
+                      for v in kinds.values()],
+            "pairs_of": [np.flatnonzero(pi == i) for i in range(nI)],
+            "inputs_of": [np.flatnonzero(qi == i) for i in range(nI)], "reduced": {}}
+
+
+def _structure(local):
+    """:func:`_structure_of` for the local matrices ``local`` (any set's nonzero), cached."""
+    nz = [np.any(h != 0, axis=tuple(range(h.ndim - 2))) if h.ndim > 2 else h != 0
+          for h in local]
+    pattern = nz[0] | nz[1] | nz[2]
+    key = np.packbits(pattern).tobytes()
+    if key not in _STRUCTURES:
+        _STRUCTURES[key] = _structure_of(pattern)
+    return _STRUCTURES[key]
+
+
+def _merge(st, cI, cA, cU):
+    """Internal dofs that are copies (same pairs, same coefficients in every set: the four
+    springs of a bogie) condensed once: each internal dof's representative and the index
+    maps of the representatives' pairs, weighted by the copies (cached per partition)."""
+    owner = np.arange(st["I"].size)
+    for idx, pairs, inputs in st["kinds"]:
+        if idx.size == 1:
+            continue
+        parts = [cI[..., idx]]
+        parts += [cA[..., np.array([st["pairs_of"][i][j] for i in idx])]
+                  for j in range(pairs.size)]
+        parts += [cU[..., np.array([st["inputs_of"][i][j] for i in idx])]
+                  for j in range(inputs.size)]
+        sig = np.ascontiguousarray(np.concatenate([x.reshape(-1, idx.size) for x in parts]).T)
+        seen = {}
+        for k, i in enumerate(idx):
+            owner[i] = seen.setdefault(sig[k].tobytes(), i)
+    key = owner.tobytes()
+    red = st["reduced"].get(key)
+    if red is None:
+        red = st["reduced"][key] = _reduced(st, owner)
+    return red
+
+
+def _reduced(st, owner):
+    """The condensed path's pair maps for the representatives ``owner`` names."""
+    r, m, pa, pi, qi, qu = st["r"], st["m"], st["pa"], st["pi"], st["qi"], st["qu"]
+    rep = np.unique(owner)
+    mult = np.array([np.count_nonzero(owner == i) for i in rep], float)
+    where = {int(i): k for k, i in enumerate(rep)}
+    P = np.array([p for i in rep for p in st["pairs_of"][i]], int)
+    Q = np.array([q for i in rep for q in st["inputs_of"][i]], int)
+    lp = np.array([where[int(pi[p])] for p in P], int)      # each pair's representative
+    lq = np.array([where[int(qi[q])] for q in Q], int)
+    pp = [(x, y) for x in range(P.size) for y in range(P.size) if lp[x] == lp[y]]
+    pq = [(x, y) for x in range(P.size) for y in range(Q.size) if lp[x] == lq[y]]
+    SW = np.zeros((r * r, len(pp)))
+    for k, (x, y) in enumerate(pp):
+        SW[pa[P[x]] * r + pa[P[y]], k] = mult[lp[x]]
+    SG = np.zeros((r * m, len(pq)))
+    for k, (x, y) in enumerate(pq):
+        SG[pa[P[x]] * m + qu[Q[y]], k] = mult[lp[x]]
+    SA = np.zeros((r, P.size))
+    SA[pa[P], np.arange(P.size)] = mult[lp]
+    SI = np.zeros((rep.size, P.size))
+    SI[lp, np.arange(P.size)] = 1.0
+    E = np.zeros((owner.size, rep.size))
+    E[np.arange(owner.size), [where[int(i)] for i in owner]] = 1.0
+    two = lambda pairs, k: np.array([t[k] for t in pairs], int)
+    return {"rep": rep, "P": P, "Q": Q, "lp": lp, "lq": lq, "qu": qu[Q], "pa": pa[P],
+            "pp1": two(pp, 0), "pp2": two(pp, 1), "pq1": two(pq, 0), "pq2": two(pq, 1),
+            "SW": SW, "SG": SG, "SA": SA, "SI": SI, "E": E}
+
+
+def _inv(z):
+    """``1 / z`` elementwise in real arithmetic (numpy's complex division is 4x slower)."""
+    d = z.real * z.real
+    d += z.imag * z.imag
+    out = np.empty_like(z)
+    np.divide(z.real, d, out=out.real)
+    np.divide(z.imag, d, out=out.imag)
+    np.negative(out.imag, out=out.imag)
+    return out
+
+
+def _apply(S, X, axis):
+    """``S`` (..., k, j) real applied to axis ``axis`` (negative, of length j) of complex
+    ``X``, the trailing axes after it flattened into one real BLAS product."""
+    X = np.ascontiguousarray(X)
+    cut = X.ndim + axis
+    tail, lead = X.shape[cut + 1:], X.shape[:cut]
+    if X.size == 0:                         # no pairs: nothing to add
+        return np.zeros(np.broadcast_shapes(S.shape[:-2], lead) + (S.shape[-2],) + tail,
+                        complex)
+    out = (S @ X.reshape(lead + (X.shape[cut], -1)).view(np.float64)).view(np.complex128)
+    return out.reshape(out.shape[:-2] + (S.shape[-2],) + tail)
+
+
+def _zc(c, w, w2):
+    """``k + j w c - w^2 m`` for coefficients ``c`` (3, ..., j) [K, C, M] at w (f,)."""
+    out = np.empty(c.shape[1:] + w.shape, complex)
+    np.multiply(c[2][..., None], w2, out=out.real)
+    np.subtract(c[0][..., None], out.real, out=out.real)
+    np.multiply(c[1][..., None], w, out=out.imag)
+    return out
+
+
+def _zt(c, w, w2):
+    """``|k| + w |c| + w^2 |m|`` (the terms of :func:`_zc`): (..., j, f)."""
+    c = abs(c)
+    out = c[2][..., None] * w2
+    out += c[0][..., None]
+    out += c[1][..., None] * w
+    return out
+
+
+def _condensed(s, local, Y, st):
+    """Outputs per unit input (*batch, o, i, f) by the condensed path, and per frequency
+    a first-order bound on its relative error (*batch, f).
+
+    The bound follows the rounding of each step relative to the terms it sums: the
+    pivots ``z`` of the internal dofs and ``D`` of the bodies (``(|k| + w|c| + w^2|m|) /
+    |z|``), the condensed attachment stiffness ``W`` and forces ``G``, ``A = I + W P``
+    and the r x r solve (its condition).  Frequencies are taken in chunks that keep the
+    work arrays in cache; the bodies' part is computed once when every set shares it.
+    """
+    B, inner, r, m, U, T, cl = (st[k] for k in ("B", "I", "r", "m", "U", "T", "cl"))
+    nI, nB, n = inner.size, B.size, len(DOFS)
+    bs = local[0].shape[:-2]
+    nb = len(bs)
+    att = np.stack([T.T @ h[..., cl[:, None], cl[None, :]] @ T for h in local[::-1]])
+    dia = np.stack([h[..., st["body_loc"], st["body_loc"]] @ st["sel"] for h in local[::-1]])
+    iI = r + np.arange(nI)
+    cI = att[..., iI, iI]                                   # (3, *b, nI): K, C, M
+    cA = att[..., st["pa"], r + st["pi"]]
+    cU = att[..., r + st["qi"], r + nI + st["qu"]]
+    red = _merge(st, cI, cA, cU)
+    a_ = np.arange(r)
+    c = {"R": cI[..., red["rep"]], "P": cA[..., red["P"]], "Q": cU[..., red["Q"]],
+         "AA": att[..., np.repeat(a_, r), np.tile(a_, r)],
+         "AU": att[..., np.repeat(a_, m), r + nI + np.tile(np.arange(m), r)]}
+    if nb and np.all(dia == dia.reshape((3, -1, nB))[:, :1].reshape((3,) + (1,) * nb + (nB,))):
+        dia = dia.reshape((3, -1, nB))[:, 0]                # one body part for every set
+    o = Y[_ORDERS[0]].shape[-2]
+    Yq, Yu = [], []
+    for p in _ORDERS:
+        y = Y[p]
+        if y.ndim > 2 and np.all(y == y.reshape((-1,) + y.shape[-2:])[:1]):
+            y = y.reshape((-1,) + y.shape[-2:])[0]
+        Yq.append(y[..., :, :n])
+        Yu.append(y[..., :, n:])
+    Q = [(yq[..., B][..., :, None, :] * U[None, :, :]).reshape(yq.shape[:-2] + (o * r, nB))
+         for yq in Yq]
+    Yi = [yq[..., inner] @ red["E"] for yq in Yq]
+    nf = s.size
+    H = np.empty(bs + (o, m, nf), complex)
+    err = np.empty(bs + (nf,))
+    nsets = int(np.prod(bs)) if bs else 1
+    chunk = max(64, 8192 // nsets)
+    w_all = np.ascontiguousarray(s.imag)
+    for k in range(0, nf, chunk):
+        w = w_all[k:k + chunk]
+        H[..., k:k + chunk], err[..., k:k + chunk] = _condensed_chunk(
+            w, c, dia, red, st, Q, Yi, Yu, bs, o)
+    return H, err
+
+
+def _condensed_chunk(w, c, dia, red, st, Q, Yi, Yu, bs, o):
+    """:func:`_condensed` at the frequencies ``w`` [rad/s] (one chunk)."""
+    r, m, U = st["r"], st["m"], st["U"]
+    nB, nf = st["B"].size, w.size
+    w2 = w * w
+    zI, tI = _zc(c["R"], w, w2), _zt(c["R"], w, w2)       # (*b, nR, f) value, terms
+    vaI = _zc(c["P"], w, w2)                                # (*b, nP, f)
+    vIu = _zc(c["Q"], w, w2)                                # (*b, nQ, f)
+    izI = _inv(zI)
+    kI = tI * abs(izI)                                      # the pivots' amplification
+    t = vaI * izI[..., red["lp"], :]                        # coupling / pivot per pair
+    err = np.max(kI, axis=-2, initial=0.0)
+    H = np.zeros(bs + (o, m, nf), complex)
+    s_pow = {0: 1.0, 1: 1j * w, 2: -w2}
+    if r:
+        Zaa, Zau = _zc(c["AA"], w, w2), _zc(c["AU"], w, w2)   # (*b, r*r, f), (*b, r*m, f)
+        Dz, tD = _zc(dia, w, w2), _zt(dia, w, w2)           # (*b?, nB, f)
+        Dinv = _inv(Dz)
+        aD = abs(Dinv)
+        eD = tD * aD                                        # relative rounding of 1/D
+        tw = t[..., red["pp1"], :] * vaI[..., red["pp2"], :]
+        tg = t[..., red["pq1"], :] * vIu[..., red["pq2"], :]
+        W = Zaa - _apply(red["SW"], tw, -2)
+        Gu = Zau - _apply(red["SG"], tg, -2)
+        # absolute rounding of W, G: their terms, each condensed term by its pivot
+        eW = _zt(c["AA"], w, w2) + red["SW"] @ (abs(tw) * (2 + kI[..., red["lp"][red["pp1"]], :]))
+        eG = _zt(c["AU"], w, w2) + red["SG"] @ (abs(tg) * (2 + kI[..., red["lp"][red["pq1"]], :]))
+        UU = (U[:, None, :] * U[None, :, :]).reshape(r * r, nB)
+        P = _apply(UU, Dinv, -2)                            # (*b?, r*r, f)
+        eP = abs(UU) @ (aD * (1 + eD))                      # absolute rounding of P
+        aW, aP = abs(W), abs(P)
+        A, eA = [], []
+        for i in range(r):
+            for j in range(r):
+                A.append(sum(W[..., i * r + q, :] * P[..., q * r + j, :] for q in range(r))
+                         + (1.0 if i == j else 0.0))
+                eA.append(sum(eW[..., i * r + q, :] * aP[..., q * r + j, :]
+                              + aW[..., i * r + q, :] * eP[..., q * r + j, :]
+                              for q in range(r)))
+        y, cond = _solve_list(A, [Gu[..., j::m, :] for j in range(m)], r)
+        rel = np.max(np.stack([e / (abs(x) + 1e-300) for e, x in zip(eA, A)]), axis=0)
+        rel = np.maximum(rel, np.max(eG / (abs(Gu) + 1e-300), axis=-2))
+        err = err + cond * rel + np.max(eD, axis=-2)
+        # outputs on the bodies: -sum_b y_qb D_b^-1 (U^T y)_b = -(Q Dinv) y per order
+        Mq = None
+        for p, q in zip(_ORDERS, Q):
+            mq = _apply(q, Dinv, -2)                        # (*b?, o*r, f)
+            mq = mq if p == 0 else mq * s_pow[p]
+            Mq = mq if Mq is None else Mq + mq
+        Mq = Mq.reshape(Mq.shape[:-2] + (o, r, nf))
+        for j in range(m):
+            for q in range(r):
+                H[..., j, :] -= Mq[..., :, q, :] * y[j][..., q:q + 1, :]
+    for p, yu in zip(_ORDERS, Yu):
+        H += yu[..., None] * s_pow[p] if p else yu[..., None]
+    if any(np.any(yi) for yi in Yi):      # outputs on internal dofs: q_I = -(v a + v_u) / z
+        num = np.zeros(bs + (red["rep"].size, m, nf), complex)
+        if r:                 # a = U x_B = -P y
+            for j in range(m):
+                a = -sum(P[..., red["pa"] * r + q, :] * y[j][..., q, :][..., None, :]
+                         for q in range(r))
+                num[..., :, j, :] += _apply(red["SI"], vaI * a, -2)
+        num[..., red["lq"], red["qu"], :] += vIu
+        qI = num * (-izI)[..., :, None, :]
+        for p, yi in zip(_ORDERS, Yi):
+            h = np.einsum("...oi,...imf->...omf", yi, qI)
+            H += h * s_pow[p] if p else h
+    return H, err * _EPS
+
+
+def _solve_list(A, b, r):
+    """``A^-1 b`` per frequency for ``A`` a row-major list of r*r arrays (..., f) and ``b`` a
+    list over right-hand sides of (..., r, f); returns the solutions (a list like ``b``)
+    and the 1-norm condition of ``A`` (r <= 2 in closed form)."""
+    if r == 1:
+        ia = _inv(A[0])
+        return [x * ia[..., None, :] for x in b], np.ones(ia.shape)
+    if r == 2:
+        a, bb, cc, d = A
+        idet = _inv(a * d - bb * cc)
+        aa, ab, ac, ad = abs(a), abs(bb), abs(cc), abs(d)
+        cond = np.maximum(aa + ac, ab + ad) * np.maximum(ad + ac, ab + aa) * abs(idet)
+        out = []
+        for x in b:
+            x0, x1 = x[..., 0, :], x[..., 1, :]
+            out.append(np.stack([(d * x0 - bb * x1) * idet, (a * x1 - cc * x0) * idet],
+                                axis=-2))
+        return out, cond
+    Am = np.moveaxis(np.stack(A, axis=-2).reshape(A[0].shape[:-1] + (r, r, -1)), -1, -3)
+    out = [np.moveaxis(np.linalg.solve(Am, np.moveaxis(x, -1, -2)[..., None])[..., 0], -2, -1)
+           for x in b]
+    cond = (np.linalg.norm(Am, 1, axis=(-2, -1))
+            * np.linalg.norm(np.linalg.inv(Am), 1, axis=(-2, -1)))
+    return out, cond
+
+
+def _condensed_checked(s, local, mats, Y, st, at):
+    """:func:`_condensed`, with the direct solve at every frequency of a set whose error
+    bound there exceeds ``_BOUND`` or whose response is not finite."""
+    H, err = _condensed(s, local, Y, st)
+    bad = ~(err <= _BOUND) | ~np.all(np.isfinite(H), axis=(-3, -2))
+    if not np.any(bad):
+        return H
+    if bad.ndim == 1:
+        H[..., bad] = _direct(s[bad], mats, Y, at)
+        return H
+    for k in np.flatnonzero(np.any(bad.reshape(-1, bad.shape[-1]), axis=-1)):
+        idx = np.unravel_index(k, bad.shape[:-1])
+        fb = bad[idx]
+        Hk = H[tuple(int(i) for i in idx)]          # a view of the set's response
+        Hk[..., fb] = _direct(s[fb], [x[idx] for x in mats],
+                              [y[idx] if y.ndim > 2 else y for y in Y], lambda j: at(int(k)))
+    return H
 
 def _set_values(p, shape, k):
     """The parameter values (floats) of the k-th (flat) set of a batch."""
@@ -1146,12 +1538,20 @@ def _overflow(p, shape, k, raw=None, what="matrices"):
                      f"{_culprits(values, lambda v: not _finite_at(v, raw))}")
 
 
-def _mck(shape, p):
+def _mck(shape, p, local=None):
     """``_mck_raw``, with Python's OverflowError (a float ``x ** 2`` beyond 1.8e308, where
     numpy gives inf) made the overflow error; call inside ``np.errstate``."""
     try:
-        return _mck_raw(shape, *p)
+        return _mck_raw(shape, *p, local=local)
     except OverflowError:        # scalar parameters: every set alike
+        _overflow(p, shape, 0)
+
+
+def _local(shape, p):
+    """``_local_raw`` with :func:`_mck`'s overflow error; call inside ``np.errstate``."""
+    try:
+        return _local_raw(shape, *p)
+    except OverflowError:
         _overflow(p, shape, 0)
 
 

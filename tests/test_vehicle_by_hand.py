@@ -266,13 +266,13 @@ def test_hand_assembly_structure():
 def test_vehicle_frf_matches_hand_model(vehicle, label):
     """generated paper_vehicle.frf == hand FRF (TOML values, energies of the TOML header's
     elements), relative to each (output, input) entry's peak over 60 frequencies in
-    0.1-30 Hz, < 1e-8, for frf's default method and method="direct"; inputs and outputs
-    mapped by name. Same parameters given to both."""
+    0.1-30 Hz, < 1e-8, for frf's default method, method="condensed" and method="direct";
+    inputs and outputs mapped by name. Same parameters given to both."""
     params = PARAMETER_SETS[label]
     H_hand = hand_frf(F, **params)
     oi = [list(vehicle.OUTPUTS).index(name) for name in HAND_OUTPUTS]
     ii = [list(vehicle.INPUTS).index(name) for name in HAND_INPUTS]
-    for method in ("auto", "direct"):
+    for method in ("auto", "condensed", "direct"):
         H_gen = vehicle.frf(F, method=method, **params)[np.ix_(oi, ii)]
         err = peak_relative_error(H_gen, H_hand)
         assert err.max() < TOL, f"{label}/{method}: max peak-relative error {err.max():.3e}\n{err}"
