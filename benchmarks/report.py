@@ -134,19 +134,32 @@ def _breakdown(res):
 
 def _condensed(res):
     c = res.get("condensed") or {"status": "n/a"}
-    if c["status"] != "ok":
-        return ["2c. Condensed path (prototype): n/a" + (f" ({c['why']})" if c.get("why") else "")]
-    out = [f"2c. Condensed path (prototype, benchmarks/condensed.py): {c['n_internal_dofs']} "
-           f"internal dofs condensed per frequency, a batched {c['n_body_dofs']} x "
-           f"{c['n_body_dofs']} solve (interleaved; min and median of {c['repeat']} rounds)"]
-    rows = [["symrail frf (residue path)", _t(c["frf_s"]), _t(c["frf_median_s"]), "1.0",
-             f"{c['frf_rel_diff']:.1e}"],
-            ["condensed: bodies' dofs solved per frequency", _t(c["condensed_s"]),
-             _t(c["condensed_median_s"]), f"{c['condensed_over_frf']:.1f}",
-             f"{c['condensed_rel_diff']:.1e}"],
-            ["python-control frequency_response", _t(c["control_s"]), "",
-             f"{c['control_s'] / c['frf_s']:.1f}", ""]]
-    return out + _rows(["method", "min", "median", "x frf", "rel diff vs direct"], rows)
+    if c.get("status") != "ok" or "module" not in c:
+        return ["2c. Condensed path: n/a" + (f" ({c['why']})" if c.get("why") else "")]
+    m = c["module"]
+    out = [f"2c. frf's methods, one set (benchmarks/condensed.py; interleaved, min and median "
+           f"of {m['repeat']} rounds; auto condenses above the engine's _CONDENSED_FROM "
+           f"states)"]
+    rows = []
+    for name in ("auto", "condensed", "residue", "control"):
+        if f"{name}_s" in m:
+            diff = {"condensed": m.get("condensed_rel_diff"),
+                    "residue": m.get("residue_rel_diff")}.get(name)
+            rows.append([f"{name}" + (" (python-control frequency_response)" if name ==
+                                      "control" else f" ({m['n_states']} states)"),
+                         _t(m[f"{name}_s"]), _t(m[f"{name}_median_s"]),
+                         f"{m[f'{name}_s'] / m['auto_s']:.2f}",
+                         "-" if diff is None else f"{diff:.1e}"])
+    out += _rows(["method", "min", "median", "x auto", "rel diff vs direct"], rows)
+    if c.get("scaled"):
+        out.append("   where each wins: the reference vehicle with larger carbodies, one set")
+        rows = [[f"{r['n_modes']} modes, {r['n_states']} states", _t(r["residue_s"]),
+                 _t(r.get("condensed_s")) if r.get("condensed_s") else "n/a",
+                 f"{r['residue_over_condensed']:.2f}" if "residue_over_condensed" in r
+                 else "-", r["auto_takes"]] for r in c["scaled"]]
+        out += _rows(["carbody", "residue", "condensed", "residue / condensed", "auto takes"],
+                     rows)
+    return out
 
 
 def _big(res):

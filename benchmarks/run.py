@@ -17,8 +17,8 @@ loaded fresh from its file on every run (default ``generated/paper_vehicle.py``)
 Compared methods are timed interleaved, round after round (``timing.interleaved``),
 min and median over the rounds (7 in full and quick mode); the machine's load average
 at the start and the end is printed.  2b is the fixed-cost breakdown of one set
-(``benchmarks/breakdown.py``); 2c the condensed path, a prototype in
-``benchmarks/condensed.py``, beside frf; 2d one set of a 200-mode carbody (about 420
+(``benchmarks/breakdown.py``); 2c frf's condensed path beside its residue sum
+(``benchmarks/condensed.py``), on the module and on larger carbodies; 2d one set of a 200-mode carbody (about 420
 states) against python-control (quick and full).
 Modes: default (full), ``--quick`` (no 128-mode carbody),
 ``--smoke`` (tiny sizes, one repeat; keeps the harness from rotting).  ``--study`` adds the
@@ -51,10 +51,14 @@ from timing import load_average, load_fresh  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 MODES = {
-    #          frequencies, sets, repeat, import runs, carbody modes, 2d's carbody modes
-    "smoke": dict(n_f=200, n_sets=5, repeat=1, import_runs=1, modes=(), big=None),
-    "quick": dict(n_f=3000, n_sets=100, repeat=7, import_runs=7, modes=(8, 32), big=200),
-    "full": dict(n_f=3000, n_sets=100, repeat=7, import_runs=7, modes=(8, 32, 128), big=200),
+    #          frequencies, sets, repeat, import runs, carbody modes, 2d's carbody modes,
+    #          2c's crossover carbodies
+    "smoke": dict(n_f=200, n_sets=5, repeat=1, import_runs=1, modes=(), big=None,
+                  crossover=()),
+    "quick": dict(n_f=3000, n_sets=100, repeat=7, import_runs=7, modes=(8, 32), big=200,
+                  crossover=(16, 64)),
+    "full": dict(n_f=3000, n_sets=100, repeat=7, import_runs=7, modes=(8, 32, 128), big=200,
+                 crossover=(16, 32, 64)),
 }
 F_MIN, F_MAX = 0.1, 30.0        # [Hz] the reference vehicle's [run] band
 SEED = 7
@@ -114,8 +118,8 @@ def run(mode: str, module_path: Path, derive_timeout: float, skip_derivation: bo
     res["frf"] = frf_bench.single(mod, f_hz, cfg["repeat"])
     log("2b. fixed-cost breakdown of one set ...")
     res["breakdown"] = breakdown(mod, f_hz, cfg["repeat"])
-    log("2c. condensed path (prototype) ...")
-    res["condensed"] = condensed_compare(mod, f_hz, cfg["repeat"])
+    log("2c. condensed path vs residue sum ...")
+    res["condensed"] = condensed_compare(mod, f_hz, cfg["repeat"], cfg["crossover"])
     if cfg["big"]:
         log(f"2d. {cfg['big']}-mode carbody, one set ...")
         res["big"] = frf_bench.big_carbody(cfg["big"], f_hz, cfg["repeat"])

@@ -5,7 +5,7 @@
 # model-sha256: a99b49737cf14d31772cb377c248a23479101755544f89be07db148c4fa91951
 # sources: ["airspring_vehicle.py", "reference-vehicle.toml", "airspring-vehicle.toml"]
 # sources-sha256: bd30e68cb3d805ee2c4ccaef7144be63b4fb4ccb28397ad02727f465b7d31f2d
-# file-sha256: bc9ef250fded895cef49ae02f92c89e6c2139deb0ed0c964c71931a1885f4b5a
+# file-sha256: 73eaabafcbd9b3d63ba81a5b339110eb7566473287c5dd68ecbb85576416348e
 # ---- body ----
 """airspring_vehicle: in-plane carbody on front and rear secondary suspensions of hydraulic dampers and air springs
 
@@ -1180,10 +1180,13 @@ def frf(f_hz, method="auto", **params):
     f_hz : array_like
         [Hz] frequencies (1-D, real, >= 0, below 2.1e153 where ``(2 pi f)^2`` overflows).
     method : str
-        ``"auto"`` (residue sum, checked, with fallback), ``"residue"`` (the residue sum,
-        checked the same way but raising instead of falling back) or ``"direct"``
-        (batched solve of the second-order dynamic stiffness at every frequency: slower,
-        accurate to rounding at every point).
+        ``"auto"`` (up to 40 states the residue sum, above them the condensed path where
+        the model allows it; checked, with fallback), ``"residue"`` (the residue sum,
+        checked the same way but raising instead of falling back), ``"condensed"`` (the
+        bodies solved through their attachment coordinates, the components' internal dofs
+        condensed at each frequency; raising where the model is not of that form or the
+        check fails) or ``"direct"`` (batched solve of the second-order dynamic stiffness
+        at every frequency: slower, accurate to rounding at every point).
     **params
         Parameter values (see ``PARAMETERS``), real numbers or arrays of them; arrays
         broadcast together and become the leading batch dimensions.

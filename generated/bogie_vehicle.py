@@ -5,7 +5,7 @@
 # model-sha256: d7785bc5f330ffad500f3f32e56962cc82af939f65c5ec63c851f8de1e98875b
 # sources: ["bogie_vehicle.py", "reference-vehicle.toml", "bogie-vehicle.toml"]
 # sources-sha256: 23d01f603f0eb15454b2f0d79a6dcffc1a3a616a5042b945b42753ebf79d89a0
-# file-sha256: 0ee43af13642d88c183bb248b823e0cfc4e2648942e0b7aae6f855aabec49b36
+# file-sha256: 3d76dfc207bbbeee00708f0ccdfff6797fc73bc3c2db465247713fa862bc7459
 # ---- body ----
 """bogie_vehicle: in-plane carbody on two bogie frames with primary and secondary suspensions, four wheelset inputs
 
@@ -1407,10 +1407,13 @@ def frf(f_hz, method="auto", **params):
     f_hz : array_like
         [Hz] frequencies (1-D, real, >= 0, below 2.1e153 where ``(2 pi f)^2`` overflows).
     method : str
-        ``"auto"`` (residue sum, checked, with fallback), ``"residue"`` (the residue sum,
-        checked the same way but raising instead of falling back) or ``"direct"``
-        (batched solve of the second-order dynamic stiffness at every frequency: slower,
-        accurate to rounding at every point).
+        ``"auto"`` (up to 40 states the residue sum, above them the condensed path where
+        the model allows it; checked, with fallback), ``"residue"`` (the residue sum,
+        checked the same way but raising instead of falling back), ``"condensed"`` (the
+        bodies solved through their attachment coordinates, the components' internal dofs
+        condensed at each frequency; raising where the model is not of that form or the
+        check fails) or ``"direct"`` (batched solve of the second-order dynamic stiffness
+        at every frequency: slower, accurate to rounding at every point).
     **params
         Parameter values (see ``PARAMETERS``), real numbers or arrays of them; arrays
         broadcast together and become the leading batch dimensions.

@@ -5,7 +5,7 @@
 # model-sha256: 1c771e13d036c1e369b937e2db432f69c9db235a80180e89d27e6ef50c8d432f
 # sources: ["damper.py", "reference-vehicle.toml"]
 # sources-sha256: d1a77c108a24a872b8eef5aae99b501df288ee9d20561190f9abec8c411b47e5
-# file-sha256: 633768899d986e94531fc020631793a5b7d7aa4e71e5ba965ad89d556fbee738
+# file-sha256: 7b3f0c0f832375c26a2d62d6834dec93ba7d473530091f406200ed5709780c95
 # ---- body ----
 """damper: 1 hydraulic damper(s) and 0 coil spring(s) between a blocked carbody and a driven bogie
 
@@ -868,10 +868,13 @@ def frf(f_hz, method="auto", **params):
     f_hz : array_like
         [Hz] frequencies (1-D, real, >= 0, below 2.1e153 where ``(2 pi f)^2`` overflows).
     method : str
-        ``"auto"`` (residue sum, checked, with fallback), ``"residue"`` (the residue sum,
-        checked the same way but raising instead of falling back) or ``"direct"``
-        (batched solve of the second-order dynamic stiffness at every frequency: slower,
-        accurate to rounding at every point).
+        ``"auto"`` (up to 40 states the residue sum, above them the condensed path where
+        the model allows it; checked, with fallback), ``"residue"`` (the residue sum,
+        checked the same way but raising instead of falling back), ``"condensed"`` (the
+        bodies solved through their attachment coordinates, the components' internal dofs
+        condensed at each frequency; raising where the model is not of that form or the
+        check fails) or ``"direct"`` (batched solve of the second-order dynamic stiffness
+        at every frequency: slower, accurate to rounding at every point).
     **params
         Parameter values (see ``PARAMETERS``), real numbers or arrays of them; arrays
         broadcast together and become the leading batch dimensions.

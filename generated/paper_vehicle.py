@@ -5,7 +5,7 @@
 # model-sha256: 2b62f7f400fc133322402d47b88d1221e3d8c53001035185db0f04e4c88a9fed
 # sources: ["paper_vehicle.py", "reference-vehicle.toml"]
 # sources-sha256: 75307c6d4dc397cff32d234148c50dcc36a987953739f86a6d03872353d029ce
-# file-sha256: 53274d20453a32c48da32fa55b6338cbaa23323087375b8dd9bd236ed3954231
+# file-sha256: ee67437f00d4b43aa1e1c17c25f22b4e5ff657d4a5a2a4cf5d52773f02a4da92
 # ---- body ----
 """paper_vehicle: in-plane carbody on front and rear secondary suspensions
 
@@ -1313,10 +1313,13 @@ def frf(f_hz, method="auto", **params):
     f_hz : array_like
         [Hz] frequencies (1-D, real, >= 0, below 2.1e153 where ``(2 pi f)^2`` overflows).
     method : str
-        ``"auto"`` (residue sum, checked, with fallback), ``"residue"`` (the residue sum,
-        checked the same way but raising instead of falling back) or ``"direct"``
-        (batched solve of the second-order dynamic stiffness at every frequency: slower,
-        accurate to rounding at every point).
+        ``"auto"`` (up to 40 states the residue sum, above them the condensed path where
+        the model allows it; checked, with fallback), ``"residue"`` (the residue sum,
+        checked the same way but raising instead of falling back), ``"condensed"`` (the
+        bodies solved through their attachment coordinates, the components' internal dofs
+        condensed at each frequency; raising where the model is not of that form or the
+        check fails) or ``"direct"`` (batched solve of the second-order dynamic stiffness
+        at every frequency: slower, accurate to rounding at every point).
     **params
         Parameter values (see ``PARAMETERS``), real numbers or arrays of them; arrays
         broadcast together and become the leading batch dimensions.

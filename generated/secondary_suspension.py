@@ -5,7 +5,7 @@
 # model-sha256: badf1380da7a0a50a4cb1facd34304f5c31e7d71a132c98b12f14860e2f71faf
 # sources: ["secondary_suspension.py", "reference-vehicle.toml"]
 # sources-sha256: aca79501eb497e81bba329ad1d6e28d0a0a363e0c82ce10c8c453fb0d5c006a2
-# file-sha256: 8bd07cb898f21f877d427d04ed9025502ccf17d594fe57ab0f41492bb36d0863
+# file-sha256: 09ec17a9ca6240b79c9093ca8168ad034bf3fa49b50c8a2335eb0ebe9b98d0bb
 # ---- body ----
 """secondary_suspension: 2 hydraulic damper(s) and 4 coil spring(s) between a blocked carbody and a driven bogie
 
@@ -1017,10 +1017,13 @@ def frf(f_hz, method="auto", **params):
     f_hz : array_like
         [Hz] frequencies (1-D, real, >= 0, below 2.1e153 where ``(2 pi f)^2`` overflows).
     method : str
-        ``"auto"`` (residue sum, checked, with fallback), ``"residue"`` (the residue sum,
-        checked the same way but raising instead of falling back) or ``"direct"``
-        (batched solve of the second-order dynamic stiffness at every frequency: slower,
-        accurate to rounding at every point).
+        ``"auto"`` (up to 40 states the residue sum, above them the condensed path where
+        the model allows it; checked, with fallback), ``"residue"`` (the residue sum,
+        checked the same way but raising instead of falling back), ``"condensed"`` (the
+        bodies solved through their attachment coordinates, the components' internal dofs
+        condensed at each frequency; raising where the model is not of that form or the
+        check fails) or ``"direct"`` (batched solve of the second-order dynamic stiffness
+        at every frequency: slower, accurate to rounding at every point).
     **params
         Parameter values (see ``PARAMETERS``), real numbers or arrays of them; arrays
         broadcast together and become the leading batch dimensions.

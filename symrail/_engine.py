@@ -758,10 +758,13 @@ def frf(f_hz, method="auto", **params):
     f_hz : array_like
         [Hz] frequencies (1-D, real, >= 0, below 2.1e153 where ``(2 pi f)^2`` overflows).
     method : str
-        ``"auto"`` (residue sum, checked, with fallback), ``"residue"`` (the residue sum,
-        checked the same way but raising instead of falling back) or ``"direct"``
-        (batched solve of the second-order dynamic stiffness at every frequency: slower,
-        accurate to rounding at every point).
+        ``"auto"`` (up to 40 states the residue sum, above them the condensed path where
+        the model allows it; checked, with fallback), ``"residue"`` (the residue sum,
+        checked the same way but raising instead of falling back), ``"condensed"`` (the
+        bodies solved through their attachment coordinates, the components' internal dofs
+        condensed at each frequency; raising where the model is not of that form or the
+        check fails) or ``"direct"`` (batched solve of the second-order dynamic stiffness
+        at every frequency: slower, accurate to rounding at every point).
     **params
         Parameter values (see ``PARAMETERS``), real numbers or arrays of them; arrays
         broadcast together and become the leading batch dimensions.

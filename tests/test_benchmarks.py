@@ -53,6 +53,9 @@ def test_smoke_comparators_agree(smoke):
         assert res["frf"][key] < 1e-6, (key, res["frf"][key])
     assert res["sweep"]["control_rel_diff"] < 1e-6
     assert res["floor"]["sweep"]["residue_rel_diff"] < 1e-6
+    # 2c times frf's condensed path and its residue sum: both must be the same response
+    c = res["condensed"]["module"]
+    assert c["condensed_rel_diff"] < 1e-9 and c["residue_rel_diff"] < 1e-9, c
     # 36 states: 8 carbody modes x 2 + 8 surge masses x 2 + 4 damper nodes
     # (models/reference-vehicle.toml header: 20 free dofs, 4 of them damper nodes)
     assert res["frf"]["n_states"] == 36
