@@ -5,7 +5,7 @@
 # model-sha256: d7785bc5f330ffad500f3f32e56962cc82af939f65c5ec63c851f8de1e98875b
 # sources: ["bogie_vehicle.py", "reference-vehicle.toml", "bogie-vehicle.toml"]
 # sources-sha256: 23d01f603f0eb15454b2f0d79a6dcffc1a3a616a5042b945b42753ebf79d89a0
-# file-sha256: 3d76dfc207bbbeee00708f0ccdfff6797fc73bc3c2db465247713fa862bc7459
+# file-sha256: 9cb9583b94c5e70f7df7e630aa9ea5da190cdc326db436293ec40add7067bd96
 # ---- body ----
 """bogie_vehicle: in-plane carbody on two bogie frames with primary and secondary suspensions, four wheelset inputs
 
@@ -1776,15 +1776,17 @@ def _reduced(st, owner):
             "SW": SW, "SG": SG, "SA": SA, "SI": SI, "E": E}
 
 
-def _inv(z):
-    """``1 / z`` elementwise in real arithmetic (numpy's complex division is 4x slower)."""
+def _inv(z, square=False):
+    """``1 / z`` elementwise in real arithmetic (numpy's complex division is 4x slower);
+    with ``square``, also ``1 / |z|^2``."""
     d = z.real * z.real
     d += z.imag * z.imag
+    np.reciprocal(d, out=d)
     out = np.empty_like(z)
-    np.divide(z.real, d, out=out.real)
-    np.divide(z.imag, d, out=out.imag)
+    np.multiply(z.real, d, out=out.real)
+    np.multiply(z.imag, d, out=out.imag)
     np.negative(out.imag, out=out.imag)
-    return out
+    return (out, d) if square else out
 
 
 def _apply(S, X, axis):
@@ -1807,6 +1809,20 @@ def _zc(c, w, w2):
     np.subtract(c[0][..., None], out.real, out=out.real)
     np.multiply(c[1][..., None], w, out=out.imag)
     return out
+
+
+def _zct(c, w, w2):
+    """:func:`_zc` and :func:`_zt` of a diagonal sharing their products (its entries are
+    >= 0, as the diagonal of a positive semidefinite matrix is; otherwise computed apart)."""
+    if np.any(c < 0):
+        return _zc(c, w, w2), _zt(c, w, w2)
+    mw = c[2][..., None] * w2
+    out = np.empty(mw.shape, complex)
+    np.subtract(c[0][..., None], mw, out=out.real)
+    np.multiply(c[1][..., None], w, out=out.imag)
+    mw += c[0][..., None]
+    mw += out.imag
+    return out, mw
 
 
 def _zt(c, w, w2):
@@ -1860,7 +1876,8 @@ def _condensed(s, local, Y, st):
     H = np.empty(bs + (o, m, nf), complex)
     err = np.empty(bs + (nf,))
     nsets = int(np.prod(bs)) if bs else 1
-    chunk = max(64, 8192 // nsets)
+    height = max(nB, red["rep"].size, red["P"].size, r * max(r, m), o * r * len(_ORDERS))
+    chunk = max(64, 2 ** 15 // (nsets * height))       # work arrays of <= 512 KiB
     w_all = np.ascontiguousarray(s.imag)
     for k in range(0, nf, chunk):
         w = w_all[k:k + chunk]
@@ -1874,7 +1891,7 @@ def _condensed_chunk(w, c, dia, red, st, Q, Yi, Yu, bs, o):
     r, m, U = st["r"], st["m"], st["U"]
     nB, nf = st["B"].size, w.size
     w2 = w * w
-    zI, tI = _zc(c["R"], w, w2), _zt(c["R"], w, w2)       # (*b, nR, f) value, terms
+    zI, tI = _zct(c["R"], w, w2)                          # (*b, nR, f) value, terms
     vaI = _zc(c["P"], w, w2)                                # (*b, nP, f)
     vIu = _zc(c["Q"], w, w2)                                # (*b, nQ, f)
     izI = _inv(zI)
@@ -1885,10 +1902,10 @@ def _condensed_chunk(w, c, dia, red, st, Q, Yi, Yu, bs, o):
     s_pow = {0: 1.0, 1: 1j * w, 2: -w2}
     if r:
         Zaa, Zau = _zc(c["AA"], w, w2), _zc(c["AU"], w, w2)   # (*b, r*r, f), (*b, r*m, f)
-        Dz, tD = _zc(dia, w, w2), _zt(dia, w, w2)           # (*b?, nB, f)
-        Dinv = _inv(Dz)
-        aD = abs(Dinv)
-        eD = tD * aD                                        # relative rounding of 1/D
+        Dz, tD = _zct(dia, w, w2)                           # (*b?, nB, f)
+        Dinv, d2 = _inv(Dz, True)
+        q = tD * d2                     # |terms| / |D|^2: P's rounding; times |terms|,
+        eD2 = np.max(q * tD, axis=-2)   # the relative rounding of 1/D, squared
         tw = t[..., red["pp1"], :] * vaI[..., red["pp2"], :]
         tg = t[..., red["pq1"], :] * vIu[..., red["pq2"], :]
         W = Zaa - _apply(red["SW"], tw, -2)
@@ -1898,7 +1915,7 @@ def _condensed_chunk(w, c, dia, red, st, Q, Yi, Yu, bs, o):
         eG = _zt(c["AU"], w, w2) + red["SG"] @ (abs(tg) * (2 + kI[..., red["lp"][red["pq1"]], :]))
         UU = (U[:, None, :] * U[None, :, :]).reshape(r * r, nB)
         P = _apply(UU, Dinv, -2)                            # (*b?, r*r, f)
-        eP = abs(UU) @ (aD * (1 + eD))                      # absolute rounding of P
+        eP = 2 * abs(UU) @ q                # absolute rounding of P (|terms| >= |D|)
         aW, aP = abs(W), abs(P)
         A, eA = [], []
         for i in range(r):
@@ -1911,7 +1928,7 @@ def _condensed_chunk(w, c, dia, red, st, Q, Yi, Yu, bs, o):
         y, cond = _solve_list(A, [Gu[..., j::m, :] for j in range(m)], r)
         rel = np.max(np.stack([e / (abs(x) + 1e-300) for e, x in zip(eA, A)]), axis=0)
         rel = np.maximum(rel, np.max(eG / (abs(Gu) + 1e-300), axis=-2))
-        err = err + cond * rel + np.max(eD, axis=-2)
+        err = err + cond * rel + np.sqrt(eD2)
         # outputs on the bodies: -sum_b y_qb D_b^-1 (U^T y)_b = -(Q Dinv) y per order
         Mq = None
         for p, q in zip(_ORDERS, Q):
