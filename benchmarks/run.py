@@ -172,7 +172,12 @@ def main(argv=None) -> int:
                         help="only the numeric benchmarks 2-5")
     parser.add_argument("--study", action="store_true",
                         help="also the study benchmark (benchmarks/study.py)")
+    parser.add_argument("--readme", action="store_true",
+                        help="write the table, unedited, into README.md between its "
+                             "benchmark markers (full runs only)")
     args = parser.parse_args(argv)
+    if args.readme and (args.quick or args.smoke or args.skip_derivation):
+        parser.error("--readme records a full run: drop --quick, --smoke, --skip-derivation")
     mode = "smoke" if args.smoke else "quick" if args.quick else "full"
     timeout = args.derive_timeout or (60.0 if mode == "smoke" else 600.0)
     if not timeout > 0 or not math.isfinite(timeout):
@@ -192,7 +197,26 @@ def main(argv=None) -> int:
     args.output.parent.mkdir(parents=True, exist_ok=True)
     args.output.write_text(json.dumps(res, indent=2) + "\n", encoding="utf-8")
     print(f"\nwritten {args.output}")
+    if args.readme:
+        write_readme(ROOT / "README.md", text)
+        print(f"written the table into {ROOT / 'README.md'}")
     return 0
+
+
+README_START = "<!-- benchmarks/run.py --readme: start -->"
+README_END = "<!-- benchmarks/run.py --readme: end -->"
+
+
+def write_readme(path: Path, table: str) -> None:
+    """Replace the text between the README's benchmark markers with ``table`` in a code
+    block; a README without both markers (once each, in order) is refused, unchanged."""
+    text = path.read_text(encoding="utf-8")
+    a, b = text.find(README_START), text.find(README_END)
+    if a < 0 or b < a or text.count(README_START) != 1 or text.count(README_END) != 1:
+        raise SystemExit(f"{path}: needs the markers {README_START!r} and {README_END!r} "
+                         f"once each, in that order")
+    block = f"{README_START}\n```\n{table}\n```\n"
+    path.write_text(text[:a] + block + text[b:], encoding="utf-8")
 
 
 if __name__ == "__main__":

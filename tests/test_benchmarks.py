@@ -79,3 +79,23 @@ def test_scaled_carbody():
     np.testing.assert_allclose(table.phi("susp_front")[k], 0.1 * table.phi("floor_front")[k])
     with pytest.raises(ValueError, match="n_modes"):
         scaled_carbody(2)
+
+
+def test_readme_table_is_written_between_its_markers_only(tmp_path):
+    """`run.py --readme` replaces exactly the marked block (the README's own markers are
+    there once each) and refuses a README without them, leaving it unchanged."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import run
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    assert text.count(run.README_START) == 1 and text.count(run.README_END) == 1
+    readme = tmp_path / "README.md"
+    readme.write_text(f"before\n{run.README_START}\nold\n{run.README_END}\nafter\n",
+                      encoding="utf-8")
+    run.write_readme(readme, "TABLE")
+    assert readme.read_text(encoding="utf-8") == (
+        f"before\n{run.README_START}\n```\nTABLE\n```\n{run.README_END}\nafter\n")
+    bare = tmp_path / "bare.md"
+    bare.write_text("no markers\n", encoding="utf-8")
+    with pytest.raises(SystemExit, match="needs the markers"):
+        run.write_readme(bare, "TABLE")
+    assert bare.read_text(encoding="utf-8") == "no markers\n"
