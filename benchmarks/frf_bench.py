@@ -306,21 +306,30 @@ print(json.dumps({"symrail_s": t1 - t0, "import_generated_s": t2 - t1}))
 _PARTS = r"""
 import json, sys, time, warnings
 import numpy
-import symrail.verify as v
+import symrail.loader as loader
 t0 = time.perf_counter()
-v.engine_names()
+import symrail.verify as v
 t1 = time.perf_counter()
-text = open(sys.argv[1], encoding="utf-8").read()
-v.verify_source(text, "bench")
+v.engine_names()
 t2 = time.perf_counter()
-code = compile(text, sys.argv[1], "exec")
+text = open(sys.argv[1], encoding="utf-8").read()
+head = v.verified_head(text, "bench")
 t3 = time.perf_counter()
+code = loader._compile(head, sys.argv[1])
+t4 = time.perf_counter()
+fixed = loader._fixed_code()
+t5 = time.perf_counter()
+namespace = {"__name__": "_bench_exec", "__file__": sys.argv[1]}
 with warnings.catch_warnings():
     warnings.simplefilter("ignore")
-    exec(code, {"__name__": "_bench_exec", "__file__": sys.argv[1]})
-t4 = time.perf_counter()
-print(json.dumps({"engine_names_s": t1 - t0, "verify_s": t2 - t1, "compile_s": t3 - t2,
-                  "exec_s": t4 - t3}))
+    for c in (code, *fixed):
+        exec(c, namespace)
+t6 = time.perf_counter()
+whole = compile(text, sys.argv[1], "exec")
+t7 = time.perf_counter()
+print(json.dumps({"verify_import_s": t1 - t0, "engine_names_s": t2 - t1, "verify_s": t3 - t2,
+                  "compile_head_s": t4 - t3, "fixed_code_s": t5 - t4, "exec_s": t6 - t5,
+                  "compile_s": t7 - t6}))
 """
 
 
@@ -338,26 +347,38 @@ def import_time(path, repeat: int) -> dict:
     ``module_pyc_s``: the same with a ``.pyc`` allowed (written under a temporary
     ``PYTHONPYCACHEPREFIX``, never beside the module; the first run writes it).
     ``import_generated_s``: ``symrail.loader.import_generated`` in a fresh process (symrail
-    imported first: ``symrail_s``), which reads, verifies and compiles the text (no
-    ``.pyc``) and runs it; its parts, each in a further fresh process:
-    ``engine_names_s`` (:func:`symrail.verify.engine_names`, once per process: the
-    engine's names, parsed), ``verify_s`` (:func:`symrail.verify.verify_source` after
-    it), ``compile_s`` and ``exec_s``.  Minimum over ``repeat`` runs of each.
+    imported first: ``symrail_s``), which reads and verifies the text, compiles the
+    generated part's verified syntax tree and runs it with the fixed part's code as
+    Python's import system gives it for ``symrail/_engine.py`` and ``_integrity.py``;
+    ``import_generated_pyc_s``: the same with symrail's own ``.pyc`` allowed (a temporary
+    ``PYTHONPYCACHEPREFIX``, as an installed wheel has them; the module's text is verified
+    and its generated part compiled all the same).  Its parts, each in a further fresh
+    process: ``verify_import_s`` (``import symrail.verify``: compiled from its text here),
+    ``engine_names_s`` (:func:`symrail.verify.engine_names`, once per process),
+    ``verify_s`` (:func:`symrail.verify.verified_head`), ``compile_head_s`` (the verified
+    tree), ``fixed_code_s`` (the engine and the integrity check, once per process) and
+    ``exec_s``; ``compile_s``: the whole text compiled, as a plain import does.  Minimum
+    over ``repeat`` runs of each.
     """
     import os
     import tempfile
     plain = [_fresh(_IMPORT, path) for _ in range(repeat)]
     loader = [_fresh(_LOADER, path) for _ in range(repeat)]
     parts = [_fresh(_PARTS, path) for _ in range(repeat)]
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     with tempfile.TemporaryDirectory() as cache:
-        env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
         env["PYTHONPYCACHEPREFIX"] = cache
         pyc = [_fresh(_IMPORT, path, env) for _ in range(repeat + 1)][1:]
+    with tempfile.TemporaryDirectory() as cache:
+        env["PYTHONPYCACHEPREFIX"] = cache
+        loader_pyc = [_fresh(_LOADER, path, env) for _ in range(repeat + 1)][1:]
     out = {"module_s": min(r["module_s"] for r in plain),
            "module_first_s": plain[0]["module_s"],
            "numpy_s": min(r["numpy_s"] for r in plain),
            "bytecode_cache": plain[0]["bytecode_cache"],
            "module_pyc_s": min(r["module_s"] for r in pyc),
+           "import_generated_pyc_s": min(r["import_generated_s"] for r in loader_pyc),
+           "symrail_pyc_s": min(r["symrail_s"] for r in loader_pyc),
            "runs": repeat}
     for rows in (loader, parts):
         for k in rows[0]:

@@ -52,6 +52,8 @@ def targets(res: dict) -> list:
                 lambda v: v < 0.025, "s"),
         _target("import_generated (verify + compile + run)",
                 res["import"].get("import_generated_s"), "< 0.025 s", lambda v: v < 0.025, "s"),
+        _target("  the same with symrail's .pyc", res["import"].get("import_generated_pyc_s"),
+                "< 0.025 s", lambda v: v < 0.025, "s"),
     ]
 
 
@@ -201,10 +203,14 @@ def _misc(res):
             f"   plain import of the generated module: {_t(i['module_s'])} (.pyc {cache}; "
             f"first {_t(i['module_first_s'])}); with a .pyc: {_t(i.get('module_pyc_s'))}",
             f"   symrail.loader.import_generated: {_t(i.get('import_generated_s'))} (after "
-            f"importing symrail, {_t(i.get('symrail_s'))}); its parts: the engine's names "
-            f"parsed {_t(i.get('engine_names_s'))} (once per process), verify "
-            f"{_t(i.get('verify_s'))}, compile {_t(i.get('compile_s'))}, run "
-            f"{_t(i.get('exec_s'))}"]
+            f"importing symrail, {_t(i.get('symrail_s'))}); with symrail's .pyc "
+            f"{_t(i.get('import_generated_pyc_s'))} (after {_t(i.get('symrail_pyc_s'))})",
+            f"   its parts: import symrail.verify {_t(i.get('verify_import_s'))}, the engine's "
+            f"names {_t(i.get('engine_names_s'))} (once per process), verify "
+            f"{_t(i.get('verify_s'))}, compile the verified tree "
+            f"{_t(i.get('compile_head_s'))}, the fixed part's code "
+            f"{_t(i.get('fixed_code_s'))} (once per process), run {_t(i.get('exec_s'))}; "
+            f"the whole text compiled (a plain import) {_t(i.get('compile_s'))}"]
 
 
 def _targets(res):

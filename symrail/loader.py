@@ -9,7 +9,7 @@ own folder of models does not hide the reference vehicle's.
 
 from __future__ import annotations
 
-import difflib
+import functools
 import importlib.util
 import sys
 from pathlib import Path
@@ -157,6 +157,7 @@ def _find(kind: str, name, directory=None) -> Path:
             return path                                      # a file of the current folder
     known = sorted({p.stem for f in folders if f.is_dir() for p in f.glob("*.py")
                     if not p.name.startswith("_")})
+    import difflib
     close = difflib.get_close_matches(stem, known, n=1)
     label = "model file" if kind == "models" else "generated module"
     raise FileNotFoundError(
@@ -187,7 +188,12 @@ def import_generated(name: str, directory=None):
     path, modification time and size, so a regenerated file is imported afresh.
 
     The file's text is verified before it runs (:func:`symrail.verify.verify_source`): a
-    module that holds anything but what symrail's generator writes is not run.
+    module that holds anything but what symrail's generator writes is not run.  What runs
+    is what was verified: the syntax tree of the generated part that was checked, compiled,
+    and the fixed part the text was found to end with, byte for byte, as this
+    installation's own ``_engine.py`` and ``_integrity.py`` compile (see
+    :func:`_fixed_code`); the engine's functions therefore name ``symrail/_engine.py``
+    (and its line numbers) in tracebacks, not the generated file.
 
     Raises
     ------
@@ -195,7 +201,7 @@ def import_generated(name: str, directory=None):
         The text is not generator output (edited by hand, or written by another symrail
         release); the message names the first offending line.
     """
-    from .verify import verify_source
+    from .verify import verified_head
     path = find_generated(name, directory)
     stat = path.stat()   # a regenerated file (new mtime or size) is imported afresh
     key = (f"symrail_generated_{path.stem}_"
@@ -207,14 +213,54 @@ def import_generated(name: str, directory=None):
     except UnicodeDecodeError as err:
         raise ValueError(f"{str(path)!r} is not a generated module (not UTF-8 text: "
                          f"{err.reason} at byte {err.start})") from None
-    verify_source(text, repr(str(path)))
+    head = verified_head(text, repr(str(path)))      # the checked tree, not a re-read
     spec = importlib.util.spec_from_file_location(key, path)
     module = importlib.util.module_from_spec(spec)
-    code = compile(text, str(path), "exec")      # the text just verified, not a re-read
     sys.modules[key] = module
     try:
-        exec(code, module.__dict__)
+        for code in _compiled(head, str(path)):
+            exec(code, module.__dict__)
     except BaseException:
         del sys.modules[key]
         raise
     return module
+
+
+def _compiled(head, filename):
+    """The code a verified module runs, in order: its generated part (the syntax tree
+    :func:`symrail.verify.verified_head` checked) and the fixed part (:func:`_fixed_code`).
+    Run one after the other in one namespace they do what the module's whole text does:
+    the generated part has no ``from __future__`` import (verify admits none) and ends
+    with a complete statement, and the fixed part sets no ``__doc__`` (tests check)."""
+    return (_compile(head, filename), *_fixed_code())
+
+
+def _compile(source, filename):
+    """``source`` (verified text or syntax tree) compiled as a module file is, with no
+    ``from __future__`` flag of this file."""
+    return compile(source, filename, "exec", dont_inherit=True)
+
+
+@functools.lru_cache(maxsize=1)
+def _fixed_code() -> tuple:
+    """The code of the fixed part, once per process: for ``_engine.py``, then
+    ``_integrity.py``, the code Python's import system gives for this installation's file
+    (its ``.pyc`` when one is valid, as for every module of symrail) when the file still
+    holds the text :func:`symrail.verify.fixed_pieces` read, else that text compiled.
+
+    No cache of symrail's own is written or read: a ``.pyc`` is trusted exactly as
+    Python trusts the ``.pyc`` of ``symrail/verify.py`` itself (same folder, same
+    validation against its source), so it opens no way around the verification that a
+    forged ``verify`` bytecode would not open first."""
+    from importlib.machinery import SourceFileLoader
+
+    from .verify import FIXED_FILES, fixed_pieces
+    codes = []
+    for file, piece in zip(FIXED_FILES, fixed_pieces()):
+        path = str(file)
+        loader = SourceFileLoader(f"symrail.{file.stem}", path)
+        code = loader.get_code(loader.name)
+        if loader.get_source(loader.name).rstrip("\n") != piece:   # changed since it was read
+            code = _compile(piece, path)
+        codes.append(code)
+    return tuple(codes)
