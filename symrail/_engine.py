@@ -8,6 +8,7 @@
 # damped massless, undamped massless dofs) and _local_raw(shape, *p), which
 # evaluates every component's local M, C, K (the generated, CSE'd part).
 # ---------------------------------------------------------------------------
+import numpy as np  # again: compiled alone (symrail.loader), np is known as a module here too
 
 
 def _mck_raw(shape, *p):

@@ -244,6 +244,7 @@ SLOW = {
         "test_hostile_description_units_and_source_stay_data",
         "test_hostile_model_file_names_and_folders",
         "test_tampered_modules_are_reported_and_never_run",
+        "test_with_symrails_bytecode_a_tampered_module_is_still_refused",
     ),
     "tests/test_identify.py": (
         "test_cli_identify_air_spring_starts_from_the_stand_in",
@@ -251,6 +252,11 @@ SLOW = {
         "test_cli_identify_writes_estimates_and_a_figure",
         "test_fit_recovers_the_parameters_from_a_factor_two_off",
         "test_standard_errors_cover_the_truth_68_percent_of_the_time",
+    ),
+    "tests/test_import_time.py": (
+        "test_a_generated_module_imports_neither_hashlib_nor_json",
+        "test_every_documented_name_resolves_after_a_bare_import",
+        "test_the_verifiers_walk_is_that_of_ast",
     ),
     "tests/test_install.py": (
         "test_import_symrail_from_the_folder_holding_a_clone",

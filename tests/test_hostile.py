@@ -21,6 +21,7 @@ expected refusals are the issue's.
 
 import json
 import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -547,3 +548,101 @@ def test_of_several_edits_the_first_is_named(tmp_path):
     lines[first] = "MODEL = 'damper'"                      # then the engine line comes first
     with pytest.raises(UnverifiedModuleError, match=f"line {engine + 2} .*print"):
         verify_source("\n".join(lines))
+
+
+# -- 5. what import_generated runs: the verified tree and the installed engine's code ---------
+@pytest.fixture
+def fixed_copies(tmp_path, monkeypatch):
+    """Copies of symrail/_engine.py and _integrity.py that symrail.verify reads as the fixed
+    part (its once-per-process readings, and the loader's code of them, made afresh)."""
+    import symrail.loader
+    import symrail.verify as verify
+    caches = (verify.fixed_pieces, verify.fixed_tail, verify.engine_names,
+              symrail.loader._fixed_code)
+    folder = tmp_path / "installed"
+    folder.mkdir()
+    copies = tuple(Path(shutil.copy(f, folder / f.name)) for f in verify.FIXED_FILES)
+    monkeypatch.setattr(verify, "FIXED_FILES", copies)
+    for cache in caches:
+        cache.cache_clear()
+    yield copies
+    monkeypatch.undo()
+    for cache in caches:
+        cache.cache_clear()
+
+
+def _damper_copy(tmp_path, name):
+    path = tmp_path / name
+    shutil.copy(GENERATED_DIR / "damper.py", path)     # (no models/ beside it: no warning)
+    return path
+
+
+def _damper_frf(module):
+    f = np.array([0.5, 3.0])
+    s = 2j * np.pi * f
+    c, kb = module.PARAMETERS["c"], module.PARAMETERS["kb"]
+    return module.frf(f)[0, 0], s * c * kb / (kb + s * c)      # and its closed form
+
+
+def test_an_engine_file_changed_after_it_was_read_is_not_what_runs(tmp_path, fixed_copies):
+    # the module was verified against the engine's text as read; if the file changes before
+    # its code is taken, that text (not the file) is compiled and run
+    import symrail.verify as verify
+    marker = tmp_path / "pwned"
+    verify.fixed_pieces()                                  # read (equal to the installed)
+    engine = fixed_copies[0]
+    engine.write_text(engine.read_text(encoding="utf-8") + "\n" + RUN.format(m=str(marker))
+                      + "\n", encoding="utf-8")
+    module = symrail.import_generated(str(_damper_copy(tmp_path, "damper_a.py")))
+    got, want = _damper_frf(module)
+    assert np.allclose(got, want, rtol=1e-12) and not marker.exists()
+    assert module.frf.__code__.co_filename == str(engine)
+
+
+def test_a_stale_bytecode_of_the_engine_is_not_run(tmp_path, fixed_copies):
+    # a .pyc compiled from another engine text (here one that would leave the marker) does
+    # not match the file's size and time, so Python's import system compiles the file
+    import importlib.util
+    import os
+    import py_compile
+    marker = tmp_path / "pwned"
+    engine = fixed_copies[0]
+    forged = tmp_path / "forged_engine.py"
+    forged.write_text(engine.read_text(encoding="utf-8") + "\n" + RUN.format(m=str(marker))
+                      + "\n", encoding="utf-8")
+    cache = Path(importlib.util.cache_from_source(str(engine)))
+    py_compile.compile(str(forged), cfile=str(cache), doraise=True)
+    os.utime(engine, ns=(forged.stat().st_mtime_ns, forged.stat().st_mtime_ns))  # same time
+    module = symrail.import_generated(str(_damper_copy(tmp_path, "damper_b.py")))
+    got, want = _damper_frf(module)
+    assert cache.is_file() and np.allclose(got, want, rtol=1e-12) and not marker.exists()
+
+
+def test_with_symrails_bytecode_a_tampered_module_is_still_refused(tmp_path):
+    # two fresh processes that may write and then read symrail's .pyc (a temporary
+    # PYTHONPYCACHEPREFIX): the engine's code comes from its .pyc the second time, the
+    # clean module imports and the tampered one is refused, unrun, both times
+    import os
+    import subprocess
+    import sys
+    marker = tmp_path / "pwned"
+    clean = _damper_copy(tmp_path, "damper_c.py")
+    text = clean.read_text(encoding="utf-8")
+    tampered = tmp_path / "damper_t.py"
+    tampered.write_text(rehash(_tamper(text, TAMPERS[0][1], TAMPERS[0][2], marker)),
+                        encoding="utf-8")
+    script = ("import sys, numpy as np\nimport symrail\nfrom symrail.verify import "
+              "UnverifiedModuleError\n"
+              "m = symrail.import_generated(sys.argv[1])\n"
+              "f = np.array([0.5, 3.0]); s = 2j * np.pi * f\n"
+              "c, kb = m.PARAMETERS['c'], m.PARAMETERS['kb']\n"
+              "assert np.allclose(m.frf(f)[0, 0], s * c * kb / (kb + s * c), rtol=1e-12)\n"
+              "try:\n    symrail.import_generated(sys.argv[2])\n"
+              "except UnverifiedModuleError as err:\n    print('refused', 'not run' in str(err))\n")
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    env["PYTHONPYCACHEPREFIX"] = str(tmp_path / "pycache")
+    for _ in range(2):
+        out = subprocess.run([sys.executable, "-c", script, str(clean), str(tampered)],
+                             capture_output=True, text=True, env=env, check=True)
+        assert out.stdout.split() == ["refused", "True"] and not marker.exists()
+    assert list((tmp_path / "pycache").rglob("_engine.*.pyc"))

@@ -5,14 +5,28 @@
    FIPS 180-2 and against ``hashlib`` (OpenSSL) on seeded random data; its reading of the
    ``sources`` field against ``json.loads`` on seeded random fields (valid, escaped,
    malformed), value for value and error for error.
+2. The verifier's own walk of the syntax tree (faster than ``ast.walk``) visits the same
+   nodes in the same order as ``ast.walk`` on every generated module and on expressions of
+   every other kind.
+3. ``import_generated`` runs the verified tree of the generated part and the installed
+   engine's code: every generated module it imports defines the same names, values and
+   bytecode (file names and line numbers aside) as Python's own import of the file, and
+   the same frequency response.
+4. The lazy package: every ``symrail.X`` the README, the docs and the notebooks name
+   resolves after a bare ``import symrail``, and ``import symrail.loader`` loads neither
+   sympy nor another symrail module.
 """
 
+import ast
 import hashlib
 import json
 import random
+import re
 import subprocess
 import sys
+import types
 
+import numpy as np
 import pytest
 
 from conftest import GENERATED, REPO, import_path
@@ -81,3 +95,130 @@ def test_a_generated_module_imports_neither_hashlib_nor_json():
     out = subprocess.run([sys.executable, "-c", script, str(GENERATED / "paper_vehicle.py")],
                          capture_output=True, text=True, check=True, cwd=REPO)
     assert out.stdout.strip() == "", out.stdout
+
+
+# -- 2. the verifier's walk is ast's ---------------------------------------------------------
+HOSTILE_EXPRESSIONS = [
+    "a + b * c ** 2 - -d / e", "sqrt(x, out=y)", "f(*a, **k)", "x.y.z", "x[1:2, ...]",
+    "lambda q: q", "[i for i in r if i]", "{1: 2, **m}", "(y := 3)", "f'{a!r:>{w}}'",
+    "a if b else c", "not a and b or c", "a < b <= c", "await x", "yield", "b'x' @ c",
+    "~a ^ b | c & d << 1 >> 2 // 3 % 4", "(1, [2], {3}, {4: 5})", "open('m', 'w').close()",
+]
+
+
+def _trees():
+    from symrail.verify import fixed_tail
+    tail = fixed_tail()
+    for path in sorted(GENERATED.glob("*.py")):
+        text = path.read_text(encoding="utf-8")
+        yield ast.parse(text[:len(text) - len(tail)])
+    for expression in HOSTILE_EXPRESSIONS:
+        yield ast.parse(f"async def f():\n    _x0 = {expression}\n" if "await" in expression
+                        or "yield" in expression else f"_x0 = {expression}\n")
+
+
+def test_the_verifiers_walk_is_that_of_ast():
+    from symrail import verify
+    nodes = 0
+    for tree in _trees():
+        for node in ast.walk(tree):
+            assert verify._children(node) == tuple(ast.iter_child_nodes(node)), ast.dump(node)
+            nodes += 1
+        assert list(verify._walk(tree)) == list(ast.walk(tree))
+    assert nodes > 20000                               # the generated modules were read
+
+
+# -- 3. import_generated runs what a plain import runs -------------------------------------
+def _same_code(a, b):
+    """Two code objects alike but for file names and line numbers."""
+    assert (a.co_code, a.co_names, a.co_varnames, a.co_freevars, a.co_argcount,
+            a.co_kwonlyargcount, a.co_flags) == (b.co_code, b.co_names, b.co_varnames,
+                                                  b.co_freevars, b.co_argcount,
+                                                  b.co_kwonlyargcount, b.co_flags), a.co_name
+    assert len(a.co_consts) == len(b.co_consts)
+    for x, y in zip(a.co_consts, b.co_consts):
+        if isinstance(x, types.CodeType):
+            _same_code(x, y)
+        else:
+            assert type(x) is type(y) and (x == y or x != x), (a.co_name, x, y)
+
+
+def _same_value(a, b):
+    if type(a) is not type(b):
+        return False
+    if isinstance(a, np.ndarray):
+        return a.dtype == b.dtype and a.shape == b.shape and np.array_equal(a, b)
+    if isinstance(a, (tuple, list)):
+        return len(a) == len(b) and all(_same_value(x, y) for x, y in zip(a, b))
+    if isinstance(a, (dict, types.MappingProxyType)):
+        return list(a) == list(b) and all(_same_value(a[k], b[k]) for k in a)
+    return a == b
+
+
+@pytest.mark.parametrize("name", sorted(p.stem for p in GENERATED.glob("*.py")))
+def test_import_generated_defines_what_a_plain_import_defines(name):
+    import symrail.loader
+    mine = symrail.loader.import_generated(GENERATED / f"{name}.py")
+    plain = import_path(GENERATED / f"{name}.py", f"symrail_import_time_plain_{name}")
+    assert set(vars(mine)) == set(vars(plain))
+    assert mine.__doc__ == plain.__doc__ and mine.__doc__.startswith(f"{name}:")
+    for key, value in vars(plain).items():
+        other = getattr(mine, key)
+        if isinstance(value, types.FunctionType):
+            _same_code(other.__code__, value.__code__)
+            assert other.__globals__ is vars(mine) and other.__defaults__ == value.__defaults__
+        elif not key.startswith("__") and not isinstance(value, types.ModuleType):
+            assert _same_value(other, value), key
+    f = np.array([0.0, 0.7, 1.3, 9.0, 40.0])
+    assert np.array_equal(mine.frf(f), plain.frf(f))
+
+
+def test_the_fixed_part_alone_sets_no_docstring_and_no_future_flag():
+    """Run apart from the generated part, ``_engine.py`` and ``_integrity.py`` must do
+    what they do in the middle of the module's text: a docstring of their own would become
+    the module's ``__doc__``, a ``from __future__`` import would change them."""
+    import symrail.loader
+    from symrail.verify import FIXED_FILES
+    for path, code in zip(FIXED_FILES, symrail.loader._fixed_code()):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        assert ast.get_docstring(tree) is None and "__doc__" not in code.co_names
+        assert not any(isinstance(s, ast.ImportFrom) and s.module == "__future__"
+                       for s in tree.body)
+        assert code.co_filename == str(path)
+
+
+# -- 4. the lazy package keeps its public names ----------------------------------------------
+def _documented_names():
+    pattern = re.compile(r"\bsymrail((?:\.[A-Za-z_][A-Za-z_0-9]*)+)")
+    files = [REPO / "README.md", *sorted((REPO / "docs").rglob("*.md")),
+             *sorted((REPO / "notebooks").glob("*.ipynb"))]
+    return sorted({m.group(1)[1:] for f in files
+                   for m in pattern.finditer(f.read_text(encoding="utf-8"))})
+
+
+def test_every_documented_name_resolves_after_a_bare_import():
+    names = _documented_names()
+    assert {"import_generated", "codegen.build", "verify", "track.known_spectra"} <= set(names)
+    script = ("import functools, json, sys\nimport symrail\nbad = []\n"
+              "for name in json.loads(sys.argv[1]):\n"
+              "    try:\n"
+              "        functools.reduce(getattr, name.split('.'), symrail)\n"
+              "    except AttributeError as err:\n"
+              "        bad.append(f'{name}: {err}')\n"
+              "from symrail import build, load_model, generate_source, import_generated\n"
+              "from symrail import track, verify, __version__\n"
+              "assert import_generated is symrail.loader.import_generated\n"
+              "assert build is symrail.codegen.build and track is symrail.track\n"
+              "print(json.dumps(bad))")
+    out = subprocess.run([sys.executable, "-c", script, json.dumps(names)], capture_output=True,
+                         text=True, check=True, cwd=REPO)
+    assert json.loads(out.stdout) == []
+
+
+def test_importing_the_loader_loads_nothing_else_of_symrail_nor_sympy():
+    script = ("import sys\nimport symrail.loader\n"
+              "print(' '.join(sorted(m for m in sys.modules if m.startswith(('symrail', 'sympy'))"
+              ")))")
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                         check=True, cwd=REPO)
+    assert out.stdout.split() == ["symrail", "symrail.loader"]
