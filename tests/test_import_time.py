@@ -22,9 +22,11 @@ import hashlib
 import json
 import random
 import re
+import shutil
 import subprocess
 import sys
 import types
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -156,10 +158,11 @@ def _same_value(a, b):
 
 
 @pytest.mark.parametrize("name", sorted(p.stem for p in GENERATED.glob("*.py")))
-def test_import_generated_defines_what_a_plain_import_defines(name):
+def test_import_generated_defines_what_a_plain_import_defines(name, tmp_path):
     import symrail.loader
-    mine = symrail.loader.import_generated(GENERATED / f"{name}.py")
-    plain = import_path(GENERATED / f"{name}.py", f"symrail_import_time_plain_{name}")
+    path = Path(shutil.copy(GENERATED / f"{name}.py", tmp_path / f"{name}.py"))   # unimported
+    mine = symrail.loader.import_generated(path)
+    plain = import_path(path, f"symrail_import_time_plain_{name}")
     assert set(vars(mine)) == set(vars(plain))
     assert mine.__doc__ == plain.__doc__ and mine.__doc__.startswith(f"{name}:")
     for key, value in vars(plain).items():
