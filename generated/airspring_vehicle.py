@@ -5,7 +5,7 @@
 # model-sha256: a99b49737cf14d31772cb377c248a23479101755544f89be07db148c4fa91951
 # sources: ["airspring_vehicle.py", "reference-vehicle.toml", "airspring-vehicle.toml"]
 # sources-sha256: bd30e68cb3d805ee2c4ccaef7144be63b4fb4ccb28397ad02727f465b7d31f2d
-# file-sha256: d202c8dc097282abcc80daf40cc7ea625c10b74b43235469b2abbe5d6af10736
+# file-sha256: 86aa20fe103a31aa28a44a86eba9c6cbf2a1b9420f447ffda0d19b72859f2d11
 # ---- body ----
 """airspring_vehicle: in-plane carbody on front and rear secondary suspensions of hydraulic dampers and air springs
 
@@ -430,6 +430,7 @@ def _local_sens(_shape, m_carbody_bounce, m_carbody_pitch, m_carbody_bending_1, 
 # damped massless, undamped massless dofs) and _local_raw(shape, *p), which
 # evaluates every component's local M, C, K (the generated, CSE'd part).
 # ---------------------------------------------------------------------------
+import numpy as np  # again: compiled alone (symrail.loader), np is known as a module here too
 
 
 def _mck_raw(shape, *p):
@@ -1903,10 +1904,35 @@ def _sens_poles(s, mats, Y, Q, Rj):
     return Wt, Bl, cond
 
 
+def _sha256():
+    """SHA-256 without hashlib's import, which loads OpenSSL (~3-4 ms of every import):
+    CPython's own implementation (``_sha2``; ``_sha256`` before 3.12), else hashlib's."""
+    try:
+        from _sha2 import sha256
+    except ImportError:
+        try:
+            from _sha256 import sha256
+        except ImportError:
+            from hashlib import sha256
+    return sha256
+
+
+def _source_names(field):
+    """``json.loads(field)`` of the header's ``sources`` field, read without importing json
+    (~2 ms) when it has the form symrail writes: ``[]`` or ``["a.py", "b.toml"]``, no
+    escapes, no control characters."""
+    if field == "[]":
+        return []
+    if len(field) >= 4 and field[:2] == '["' and field[-2:] == '"]' and "\\" not in field:
+        names = field[2:-2].split('", "')
+        if not any('"' in n or any(c < " " for c in n) for n in names):
+            return names
+    import json
+    return json.loads(field)
+
+
 def _check_integrity():
     """Warn when this file was edited by hand or its model's sources changed."""
-    import hashlib
-    import json
     import os
     import warnings
     try:
@@ -1921,13 +1947,14 @@ def _check_integrity():
         if line.startswith("# ") and ": " in line:
             key, _, value = line[2:].partition(": ")
             fields[key] = value
-    if not mark or hashlib.sha256((head + "\n" + rest).encode()).hexdigest() != stated:
+    sha256 = _sha256()
+    if not mark or sha256((head + "\n" + rest).encode()).hexdigest() != stated:
         warnings.warn(f"{__file__} was edited after generation (its file-sha256 differs); "
                       f"regenerate it with symrail generate", RuntimeWarning, stacklevel=3)
         return
     models = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "models")
     try:
-        names = json.loads(fields.get("sources", "[]"))
+        names = _source_names(fields.get("sources", "[]"))
     except ValueError:
         names = None
     if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
@@ -1936,7 +1963,7 @@ def _check_integrity():
         return
     paths = [os.path.join(models, os.path.basename(n)) for n in names]
     if names and all(os.path.isfile(p) for p in paths):
-        h = hashlib.sha256()
+        h = sha256()
         for n, p in zip(names, paths):
             with open(p, "rb") as fh:
                 h.update(n.encode("utf-8", "surrogateescape") + b"\0" + fh.read() + b"\0")

@@ -5,7 +5,7 @@
 # model-sha256: 2b62f7f400fc133322402d47b88d1221e3d8c53001035185db0f04e4c88a9fed
 # sources: ["paper_vehicle.py", "reference-vehicle.toml"]
 # sources-sha256: 75307c6d4dc397cff32d234148c50dcc36a987953739f86a6d03872353d029ce
-# file-sha256: ca6cbf451e3e80c2eb48a882713cf8ffed69082b67718c1620bdc232b561fec1
+# file-sha256: ade0d0714d1f4bf5247be798d124f4bde67ff07eef683f45d02caa00b48ad1f6
 # ---- body ----
 """paper_vehicle: in-plane carbody on front and rear secondary suspensions
 
@@ -563,6 +563,7 @@ def _local_sens(_shape, m_carbody_bounce, m_carbody_pitch, m_carbody_bending_1, 
 # damped massless, undamped massless dofs) and _local_raw(shape, *p), which
 # evaluates every component's local M, C, K (the generated, CSE'd part).
 # ---------------------------------------------------------------------------
+import numpy as np  # again: compiled alone (symrail.loader), np is known as a module here too
 
 
 def _mck_raw(shape, *p):
@@ -2036,10 +2037,35 @@ def _sens_poles(s, mats, Y, Q, Rj):
     return Wt, Bl, cond
 
 
+def _sha256():
+    """SHA-256 without hashlib's import, which loads OpenSSL (~3-4 ms of every import):
+    CPython's own implementation (``_sha2``; ``_sha256`` before 3.12), else hashlib's."""
+    try:
+        from _sha2 import sha256
+    except ImportError:
+        try:
+            from _sha256 import sha256
+        except ImportError:
+            from hashlib import sha256
+    return sha256
+
+
+def _source_names(field):
+    """``json.loads(field)`` of the header's ``sources`` field, read without importing json
+    (~2 ms) when it has the form symrail writes: ``[]`` or ``["a.py", "b.toml"]``, no
+    escapes, no control characters."""
+    if field == "[]":
+        return []
+    if len(field) >= 4 and field[:2] == '["' and field[-2:] == '"]' and "\\" not in field:
+        names = field[2:-2].split('", "')
+        if not any('"' in n or any(c < " " for c in n) for n in names):
+            return names
+    import json
+    return json.loads(field)
+
+
 def _check_integrity():
     """Warn when this file was edited by hand or its model's sources changed."""
-    import hashlib
-    import json
     import os
     import warnings
     try:
@@ -2054,13 +2080,14 @@ def _check_integrity():
         if line.startswith("# ") and ": " in line:
             key, _, value = line[2:].partition(": ")
             fields[key] = value
-    if not mark or hashlib.sha256((head + "\n" + rest).encode()).hexdigest() != stated:
+    sha256 = _sha256()
+    if not mark or sha256((head + "\n" + rest).encode()).hexdigest() != stated:
         warnings.warn(f"{__file__} was edited after generation (its file-sha256 differs); "
                       f"regenerate it with symrail generate", RuntimeWarning, stacklevel=3)
         return
     models = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "models")
     try:
-        names = json.loads(fields.get("sources", "[]"))
+        names = _source_names(fields.get("sources", "[]"))
     except ValueError:
         names = None
     if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
@@ -2069,7 +2096,7 @@ def _check_integrity():
         return
     paths = [os.path.join(models, os.path.basename(n)) for n in names]
     if names and all(os.path.isfile(p) for p in paths):
-        h = hashlib.sha256()
+        h = sha256()
         for n, p in zip(names, paths):
             with open(p, "rb") as fh:
                 h.update(n.encode("utf-8", "surrogateescape") + b"\0" + fh.read() + b"\0")

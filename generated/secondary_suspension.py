@@ -5,7 +5,7 @@
 # model-sha256: badf1380da7a0a50a4cb1facd34304f5c31e7d71a132c98b12f14860e2f71faf
 # sources: ["secondary_suspension.py", "reference-vehicle.toml"]
 # sources-sha256: aca79501eb497e81bba329ad1d6e28d0a0a363e0c82ce10c8c453fb0d5c006a2
-# file-sha256: c257d51885f88994ccc9b7e1a7e98ca718c77311108fe024859fe2d42d27e9a2
+# file-sha256: 392521d77d6840498c45f7e6c9e7e2528dd4f5917582e2eb6902e65d6c43246d
 # ---- body ----
 """secondary_suspension: 2 hydraulic damper(s) and 4 coil spring(s) between a blocked carbody and a driven bogie
 
@@ -267,6 +267,7 @@ def _local_sens(_shape, c, kb, ks, cs, ms):
 # damped massless, undamped massless dofs) and _local_raw(shape, *p), which
 # evaluates every component's local M, C, K (the generated, CSE'd part).
 # ---------------------------------------------------------------------------
+import numpy as np  # again: compiled alone (symrail.loader), np is known as a module here too
 
 
 def _mck_raw(shape, *p):
@@ -1740,10 +1741,35 @@ def _sens_poles(s, mats, Y, Q, Rj):
     return Wt, Bl, cond
 
 
+def _sha256():
+    """SHA-256 without hashlib's import, which loads OpenSSL (~3-4 ms of every import):
+    CPython's own implementation (``_sha2``; ``_sha256`` before 3.12), else hashlib's."""
+    try:
+        from _sha2 import sha256
+    except ImportError:
+        try:
+            from _sha256 import sha256
+        except ImportError:
+            from hashlib import sha256
+    return sha256
+
+
+def _source_names(field):
+    """``json.loads(field)`` of the header's ``sources`` field, read without importing json
+    (~2 ms) when it has the form symrail writes: ``[]`` or ``["a.py", "b.toml"]``, no
+    escapes, no control characters."""
+    if field == "[]":
+        return []
+    if len(field) >= 4 and field[:2] == '["' and field[-2:] == '"]' and "\\" not in field:
+        names = field[2:-2].split('", "')
+        if not any('"' in n or any(c < " " for c in n) for n in names):
+            return names
+    import json
+    return json.loads(field)
+
+
 def _check_integrity():
     """Warn when this file was edited by hand or its model's sources changed."""
-    import hashlib
-    import json
     import os
     import warnings
     try:
@@ -1758,13 +1784,14 @@ def _check_integrity():
         if line.startswith("# ") and ": " in line:
             key, _, value = line[2:].partition(": ")
             fields[key] = value
-    if not mark or hashlib.sha256((head + "\n" + rest).encode()).hexdigest() != stated:
+    sha256 = _sha256()
+    if not mark or sha256((head + "\n" + rest).encode()).hexdigest() != stated:
         warnings.warn(f"{__file__} was edited after generation (its file-sha256 differs); "
                       f"regenerate it with symrail generate", RuntimeWarning, stacklevel=3)
         return
     models = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "models")
     try:
-        names = json.loads(fields.get("sources", "[]"))
+        names = _source_names(fields.get("sources", "[]"))
     except ValueError:
         names = None
     if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
@@ -1773,7 +1800,7 @@ def _check_integrity():
         return
     paths = [os.path.join(models, os.path.basename(n)) for n in names]
     if names and all(os.path.isfile(p) for p in paths):
-        h = hashlib.sha256()
+        h = sha256()
         for n, p in zip(names, paths):
             with open(p, "rb") as fh:
                 h.update(n.encode("utf-8", "surrogateescape") + b"\0" + fh.read() + b"\0")
