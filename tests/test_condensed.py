@@ -138,3 +138,42 @@ def test_condensed_to_the_contract_over_random_parameter_sets():
         assert peak_error(H, ref).max() < 1e-10, params
         checked += 1
     assert checked >= 15
+
+
+def _three_point_beam():
+    """A rigid beam on three different supports at three points: three attachment rows
+    [1, x] over its two dofs (r = 3 > the bodies' 2 dofs: the r x r solve of numpy),
+    a damper node and a surge mass condensed, outputs on the body and on internal dofs."""
+    from symrail.components import CoilSpring, HydraulicDamper, RigidBeam
+    from symrail.outputs import Acceleration, Force
+    model = Model("beam_three")
+    model.add(Input("u1"), Input("u2"), Input("u3"),
+              RigidBeam("beam", m=900.0, J=400.0, points_x={"f": 1.5, "c": 0.2, "r": -1.3}),
+              HydraulicDamper("damper", a="beam.f", b="u1", c=2.0e4, kb=3.0e6),
+              KelvinVoigt("mount", a="beam.c", b="u2", k=2.0e5, c=800.0),
+              CoilSpring("spring", a="beam.r", b="u3", ks=4.0e5, cs=300.0, ms=20.0),
+              Acceleration("a_front", at="beam.f"), Displacement("node", at="damper.node"),
+              Force("f_damper", elements=("damper",), on="beam.f"))
+    return build(model)
+
+
+def test_three_attachments_and_outputs_on_internal_dofs():
+    mod = _three_point_beam()
+    p, shape = mod._values({})
+    st = mod._structure(mod._local_raw(shape, *p))
+    assert st is not None and st["r"] == 3 and st["B"].size == 2
+    f = np.linspace(0.05, 40.0, 300)
+    ref = direct_frf(f, mod.mck(), mod.output_maps())
+    H = mod.frf(f, method="condensed")
+    assert peak_error(H, ref).max() < 1e-12
+    batch = {"c_damper": np.array([5e3, 2e4, 8e4]), "ms_spring": np.array([5.0, 20.0, 60.0])}
+    Hb = mod.frf(f, method="condensed", **batch)
+    assert peak_error(Hb, direct_frf(f, mod.mck(**batch), mod.output_maps(**batch))).max() < 1e-12
+
+
+def test_coupled_internal_dofs_are_not_condensed():
+    """Two bushings per damper: its two massless internal dofs are coupled by the dashpot,
+    so the elementwise condensation does not apply and "condensed" says so."""
+    mod = _built("secondary_suspension", bushings=2)
+    with pytest.raises(ValueError, match="internal dofs are not coupled"):
+        mod.frf(F, method="condensed")
