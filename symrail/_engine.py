@@ -645,13 +645,17 @@ def _eigen(A, B):
         ok = ok & ~sing.reshape(ok.shape)
     cond = np.abs(V).sum(axis=-2).max(axis=-1) * np.abs(Vinv).sum(axis=-2).max(axis=-1)
     cond = np.where(ok, cond, _INF)
-    order = np.argsort(-lam.imag, axis=-1, kind="stable")
-    keep = int(np.max(np.sum(lam.imag >= 0, axis=-1), initial=0))
-    order = order[..., :keep]
-    lam = np.take_along_axis(lam, order, axis=-1)
-    V = np.take_along_axis(V, order[..., None, :], axis=-1)
-    W = np.take_along_axis(Vinv @ B, order[..., :, None], axis=-2)      # (*b, k, i)
-    weight = np.where(lam.imag > 0, 1.0, np.where(lam.imag == 0, 0.5, 0.0))
+    low = lam.imag < 0
+    if lam.ndim == 1:                   # one set: its eigenvalues with Im >= 0
+        k = np.flatnonzero(~low)
+        lam, V, W = lam[k], V[:, k], Vinv[k] @ B
+    else:                               # Im >= 0 first; a set with fewer pads with Im < 0
+        keep = int(np.max(np.sum(~low, axis=-1), initial=0))
+        order = np.argsort(low, axis=-1, kind="stable")[..., :keep]
+        lam = np.take_along_axis(lam, order, axis=-1)
+        V = np.take_along_axis(V, order[..., None, :], axis=-1)
+        W = np.take_along_axis(Vinv @ B, order[..., :, None], axis=-2)  # (*b, k, i)
+    weight = 0.5 * np.sign(lam.imag) + 0.5                   # 1, 1/2 (real), 0 (padding)
     return (lam, V, W, weight), cond
 
 
