@@ -344,6 +344,8 @@ def _frequencies(f_hz):
     if f.ndim != 1 or f.size == 0:
         raise ValueError(f"{MODEL}: f_hz must be a non-empty 1-D array of frequencies [Hz], "
                          f"got shape {np.shape(f_hz)}")
+    if f.min() >= 0 and f.max() < _F_LIMIT:    # all in range (a NaN fails both): done
+        return f
     bad = ~np.isfinite(f) | (f < 0)
     if np.any(bad):
         raise ValueError(f"{MODEL}: f_hz must be finite and >= 0 [Hz], got "
@@ -781,23 +783,46 @@ def _residue_sum(s, lam, V, W, weight, Cp, Dp, chunk=None):
 _CONTROLLER = []
 
 
+class _OneThread:
+    """Context: the BLAS libraries ``libs`` (threadpoolctl's controllers) at one thread
+    inside, each restored to its own count after (one object per use, so it nests)."""
+
+    __slots__ = ("libs", "old")
+
+    def __init__(self, libs):
+        self.libs = libs
+
+    def __enter__(self):
+        self.old = [lib.get_num_threads() for lib in self.libs]
+        for lib, n in zip(self.libs, self.old):
+            if n is not None and n != 1:
+                lib.set_num_threads(1)
+        return self
+
+    def __exit__(self, *exc):
+        for lib, n in zip(self.libs, self.old):
+            if n is not None and n != 1:
+                lib.set_num_threads(n)
+        return False
+
+
 def _one_blas_thread():
     """Limit BLAS to one thread (threadpoolctl, when installed) around the FRF work.
 
     These products are small: with two OpenBLAS threads and the other core busy the
-    residue sum was measured 15x slower than with one.  The controller (a scan of the
-    loaded libraries) is made once.
+    residue sum was measured 15x slower than with one.  The BLAS libraries (a scan of the
+    loaded libraries) are found once; each call then reads and sets their thread counts
+    directly (3 us, where threadpoolctl's ``limit``, which reads every library's full
+    description each time, took 7 us).
     """
     if not _CONTROLLER:
         try:
             from threadpoolctl import ThreadpoolController
-            _CONTROLLER.append(ThreadpoolController())
+            libs = ThreadpoolController().select(user_api="blas").lib_controllers
         except ImportError:  # numpy alone: run as configured
-            _CONTROLLER.append(None)
-    if _CONTROLLER[0] is None:
-        import contextlib
-        return contextlib.nullcontext()
-    return _CONTROLLER[0].limit(limits=1, user_api="blas")
+            libs = []
+        _CONTROLLER.append(list(libs))
+    return _OneThread(_CONTROLLER[0])
 
 
 def frf(f_hz, method="auto", **params):
