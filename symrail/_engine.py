@@ -783,27 +783,20 @@ def _residue_sum(s, lam, V, W, weight, Cp, Dp, chunk=None):
 _CONTROLLER = []
 
 
-class _OneThread:
-    """Context: the BLAS libraries ``libs`` (threadpoolctl's controllers) at one thread
-    inside, each restored to its own count after (one object per use, so it nests)."""
-
-    __slots__ = ("libs", "old")
-
-    def __init__(self, libs):
-        self.libs = libs
-
-    def __enter__(self):
-        self.old = [lib.get_num_threads() for lib in self.libs]
-        for lib, n in zip(self.libs, self.old):
-            if n is not None and n != 1:
-                lib.set_num_threads(1)
-        return self
-
-    def __exit__(self, *exc):
-        for lib, n in zip(self.libs, self.old):
+def _one_thread(libs):
+    """The body of :func:`_one_blas_thread`'s context: the BLAS libraries ``libs``
+    (threadpoolctl's controllers) at one thread inside, each restored to its own count
+    after (a generator for ``contextlib.contextmanager``: one per use, so it nests)."""
+    old = [lib.get_num_threads() for lib in libs]
+    for lib, n in zip(libs, old):
+        if n is not None and n != 1:
+            lib.set_num_threads(1)
+    try:
+        yield
+    finally:
+        for lib, n in zip(libs, old):
             if n is not None and n != 1:
                 lib.set_num_threads(n)
-        return False
 
 
 def _one_blas_thread():
@@ -816,13 +809,15 @@ def _one_blas_thread():
     description each time, took 7 us).
     """
     if not _CONTROLLER:
+        import contextlib
         try:
             from threadpoolctl import ThreadpoolController
             libs = ThreadpoolController().select(user_api="blas").lib_controllers
         except ImportError:  # numpy alone: run as configured
             libs = []
-        _CONTROLLER.append(list(libs))
-    return _OneThread(_CONTROLLER[0])
+        _CONTROLLER.append((list(libs), contextlib.contextmanager(_one_thread)))
+    libs, limited = _CONTROLLER[0]
+    return limited(libs)
 
 
 def frf(f_hz, method="auto", **params):
