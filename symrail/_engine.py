@@ -626,39 +626,50 @@ def _eigen(A, B):
     eigenvalue), and the 1-norm condition of the eigenvector matrix (inf for a set whose
     ``A`` is not finite or whose eigenvectors are singular).
 
+    Only the kept rows of ``V^-1`` are formed, by one solve with ``V^T`` (the other row of
+    a pair is their conjugate, as ``A`` is real): ``||V^-1||_1``, the largest column sum
+    of ``|V^-1|``, is ``max_j sum_k 2 weight_k |V^-1_kj|`` over them.  (A set of a batch
+    with fewer eigenvalues with ``Im >= 0`` than the others is padded with ones with ``Im
+    < 0`` at weight 0.)
+
     Returns ``((lam, V, W, weight), cond)``.
     """
     ok = np.all(np.isfinite(A), axis=(-2, -1))
     if not np.all(ok):                  # computed on zeros, flagged, never used
         A = np.where(ok[..., None, None], A, 0.0)
     lam, V = np.linalg.eig(A)
-    try:
-        Vinv = np.linalg.inv(V)
-    except np.linalg.LinAlgError:       # a defective set: the others are still good
-        Vf = V.reshape((-1,) + V.shape[-2:])
-        Vinv = np.empty_like(Vf)
-        sing = np.zeros(Vf.shape[0], bool)
-        for k in range(Vf.shape[0]):
-            try:
-                Vinv[k] = np.linalg.inv(Vf[k])
-            except np.linalg.LinAlgError:
-                Vinv[k], sing[k] = np.eye(V.shape[-1]), True
-        Vinv = Vinv.reshape(V.shape)
-        ok = ok & ~sing.reshape(ok.shape)
-    cond = np.abs(V).sum(axis=-2).max(axis=-1) * np.abs(Vinv).sum(axis=-2).max(axis=-1)
-    cond = np.where(ok, cond, _INF)
     low = lam.imag < 0
     if lam.ndim == 1:                   # one set: its eigenvalues with Im >= 0
-        k = np.flatnonzero(~low)
-        lam, V, W = lam[k], V[:, k], Vinv[k] @ B
+        order = np.flatnonzero(~low)
     else:                               # Im >= 0 first; a set with fewer pads with Im < 0
         keep = int(np.max(np.sum(~low, axis=-1), initial=0))
         order = np.argsort(low, axis=-1, kind="stable")[..., :keep]
+    ns = A.shape[-1]
+    norm = np.abs(V).sum(axis=-2).max(axis=-1)                          # ||V||_1
+    E = (np.arange(ns)[:, None] == order[..., None, :]).astype(float)   # (*b, n, k)
+    Vt = np.swapaxes(V, -1, -2)
+    try:                                # (V^-1)^T E: the kept rows of V^-1, transposed
+        Ui = np.linalg.solve(Vt, E)
+    except np.linalg.LinAlgError:       # a defective set: the others are still good
+        Vf, Ef = Vt.reshape((-1, ns, ns)), E.reshape((-1,) + E.shape[-2:])
+        Ui = np.empty(Ef.shape, V.dtype)
+        sing = np.zeros(Vf.shape[0], bool)
+        for k in range(Vf.shape[0]):
+            try:
+                Ui[k] = np.linalg.solve(Vf[k], Ef[k])
+            except np.linalg.LinAlgError:
+                Ui[k], sing[k] = Ef[k], True
+        Ui = Ui.reshape(E.shape)
+        ok = ok & ~sing.reshape(ok.shape)
+    if lam.ndim == 1:
+        lam, V = lam[order], V[:, order]
+    else:
         lam = np.take_along_axis(lam, order, axis=-1)
         V = np.take_along_axis(V, order[..., None, :], axis=-1)
-        W = np.take_along_axis(Vinv @ B, order[..., :, None], axis=-2)  # (*b, k, i)
+    W = np.swapaxes(Ui, -1, -2) @ B                                      # (*b, k, i)
     weight = 0.5 * np.sign(lam.imag) + 0.5                   # 1, 1/2 (real), 0 (padding)
-    return (lam, V, W, weight), cond
+    cond = norm * np.max(np.abs(Ui) @ (2 * weight)[..., :, None], axis=(-2, -1))
+    return (lam, V, W, weight), np.where(ok, cond, _INF)
 
 
 def _residue_plan():

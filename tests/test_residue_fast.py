@@ -169,3 +169,53 @@ def test_frequencies_still_refused(paper_generated, f_hz, words):
 def test_frequencies_at_the_edges_accepted(paper_generated):
     f = paper_generated._frequencies([-0.0, 0.0, 2.0999e153])
     assert f.tolist() == [0.0, 0.0, 2.0999e153]
+
+
+def _nearly_defective(rng, n, gap):
+    """A real n x n matrix with a conjugate pair and a real pair each ``gap`` apart (a
+    Jordan block perturbed by ``gap``: eigenvector condition ~ 1 / gap)."""
+    J = np.diag(-rng.uniform(0.5, 2.0, n))
+    J[0:2, 0:2] = [[-1.0, 1.0], [-gap ** 2, -1.0]]           # -1 +- j gap
+    J[2:4, 2:4] = [[-2.0, 1.0], [0.0, -2.0 - gap]]            # -2, -2 - gap
+    T = rng.normal(size=(n, n)) + 2 * np.eye(n)
+    return T @ J @ np.linalg.inv(T)
+
+
+@pytest.mark.parametrize("gap", [None, 1e-3, 1e-6])
+def test_condition_is_numpys_exact_one_norm_condition(engine, rng, gap):
+    """The kept rows of V^-1 give numpy's np.linalg.cond(V, 1) (norm(V, 1) norm(inv(V), 1))
+    of the full eigenvector matrix, for random and nearly defective matrices, in a batch."""
+    A = np.stack([rng.normal(size=(9, 9)) if gap is None else _nearly_defective(rng, 9, gap)
+                  for _ in range(4)])
+    B = rng.normal(size=(4, 9, 2))
+    (lam, V, W, weight), cond = engine._eigen(A, B)
+    exact = np.linalg.cond(np.linalg.eig(A)[1], 1)
+    assert np.allclose(cond, exact, rtol=1e-8, atol=0)
+    if gap is not None:
+        assert np.all(cond > 0.1 / gap)                       # it does see the near-defect
+    one = [engine._eigen(A[k], B[k]) for k in range(4)]
+    assert np.allclose([c for _, c in one], exact, rtol=1e-8, atol=0)
+    # W = V^-1 B on the kept poles: V W reproduces B with the pairs' conjugate halves
+    for k, ((lk, Vk, Wk, wk), _) in enumerate(one):
+        full = np.real(Vk @ (2 * wk[:, None] * Wk))           # sum over pairs v w + conj
+        assert np.allclose(full, B[k], rtol=0, atol=1e-9 * exact[k])
+
+
+def test_singular_eigenvectors_flag_their_set_only(engine, rng, monkeypatch):
+    """A set whose eigenvector matrix is exactly singular gets cond = inf (never used);
+    the others of the batch keep their own condition."""
+    A = rng.normal(size=(3, 6, 6))
+    eig = np.linalg.eig
+
+    def singular_middle(a):
+        lam, V = eig(a)
+        V = V.copy()
+        V[1, :, 1] = 0.0                                      # an exactly zero column
+        return lam, V
+
+    monkeypatch.setattr(engine.np.linalg, "eig", singular_middle)
+    _, cond = engine._eigen(A, rng.normal(size=(3, 6, 2)))
+    monkeypatch.undo()
+    exact = np.linalg.cond(np.linalg.eig(A)[1], 1)
+    assert cond[1] == np.inf
+    assert np.allclose(cond[[0, 2]], exact[[0, 2]], rtol=1e-8, atol=0)
