@@ -573,8 +573,8 @@ def _probe(s, mats, Y):
     Wc = Kf + sv * Cf + s2 * Mf                         # [Z, -R]
     Wa = abs(Kf) + a * abs(Cf) + a2 * abs(Mf)           # [|Z|, |R|] entry by entry
     Wa += _ETA
-    Zi = np.linalg.inv(Wc[..., :n])
-    X = Zi @ Wc[..., n:]
+    Z = Wc[..., :n]
+    X = np.linalg.solve(Z, Wc[..., n:])
     X = -X
     aX = abs(X)
     Yq = Yu = T = None
@@ -589,7 +589,8 @@ def _probe(s, mats, Y):
         else:
             Yq, Yu, T = Yq + yq, Yu + yu, T + t
     H = Yq @ X + Yu
-    dH = abs(Yq @ Zi) @ (Wa[..., :n] @ aX + Wa[..., n:]) + T
+    YZ = np.swapaxes(np.linalg.solve(np.swapaxes(Z, -1, -2), np.swapaxes(Yq, -1, -2)), -1, -2)
+    dH = abs(YZ) @ (Wa[..., :n] @ aX + Wa[..., n:]) + T      # (YZ = Yq Z^-1, by Z^T)
     # (*b, 1, o, i): the largest response in the entry's units over the probes (or 1e-6 of
     # the terms an output sums: one that cancels to zero, e.g. the force of a spring on a
     # node it alone holds, is zero to within the rounding of its terms)
