@@ -124,12 +124,16 @@ def _breakdown(res):
     b = res.get("breakdown")
     if not b:
         return ["2b. Fixed cost of one set: (not measured)"]
-    out = [f"2b. Fixed cost of one set: each stage of frf alone, interleaved with the whole "
-           f"call (min and median of {b['repeat']} rounds; share of the call's min)"]
-    rows = [[r["stage"], _t(r["min_s"]), _t(r["median_s"]), f"{100 * r['share']:.0f} %"]
-            for r in b["stages"]]
-    rows.append(["whole frf call", _t(b["frf_s"]), _t(b["frf_median_s"]), "100 %"])
-    return out + _rows(["stage", "min", "median", "share"], rows)
+    out = [f"2b. Fixed cost of one set: the stages of frf one after another as it runs them, "
+           f"timed in sequence, interleaved with the whole call (min and median of "
+           f"{b['repeat']} rounds; share of the call's min); alone: each stage repeated on "
+           f"its own inputs, hot in the caches (min)"]
+    rows = [[r["stage"], _t(r["min_s"]), _t(r["median_s"]),
+             "-" if r.get("alone_min_s") is None else _t(r["alone_min_s"]),
+             f"{100 * r['share']:.0f} %"] for r in b["stages"]]
+    rows.append(["whole frf call", _t(b["frf_s"]), _t(b["frf_median_s"]),
+                 _t(b["alone_sum_s"]) if "alone_sum_s" in b else "-", "100 %"])
+    return out + _rows(["stage", "in sequence", "median", "alone", "share"], rows)
 
 
 def _condensed(res):
