@@ -612,8 +612,9 @@ def _residue(s, A, B, Cp, Dp, chunk=None):
     ``A`` is real, so its eigenvalues come in conjugate pairs with conjugate
     residues; each pair (and each real eigenvalue, with weight 1/2) is summed as
     ``(alpha + j w beta) / ((a^2 + b^2 - w^2) + 2 j a w)`` for ``lam = -a + j b``
-    with real ``alpha, beta``: half the terms of the plain sum, in real arithmetic.
-    Returns the response and a condition estimate of the eigenvector matrix (inf for a
+    with real ``alpha, beta``: half the terms of the plain sum, as real coefficients on
+    one complex basis.
+    Returns the response and the 1-norm condition of the eigenvector matrix (inf for a
     set whose ``A`` is not finite or whose eigenvectors are singular: its response is
     not to be used).  :func:`_eigen` then :func:`_residue_sum`.
     """
