@@ -134,20 +134,33 @@ def test_groups_of_sets_that_do_not_divide_the_batch(engine, rng):
 
 
 def test_one_blas_thread_sets_one_and_restores_nested(paper_generated):
+    """The BLAS libraries the engine found (at its first call; numpy's own among them) at
+    one thread inside, nested, and back to their counts after, as threadpoolctl reads
+    them."""
     threadpoolctl = pytest.importorskip("threadpoolctl")
+    with paper_generated._one_blas_thread():
+        pass
+    paths = {lib.filepath for lib in paper_generated._CONTROLLER[0][0]}
+    if not paths:
+        pytest.skip("threadpoolctl finds no BLAS library here")
+    numpy_libs = [p for p in paths if "numpy" in p]
+    assert numpy_libs or len(paths) == 1, paths        # numpy's BLAS, where it is named
 
     def counts():
         return [lib["num_threads"] for lib in threadpoolctl.threadpool_info()
-                if lib["user_api"] == "blas"]
+                if lib["filepath"] in paths]
 
     before = counts()
+    assert len(before) == len(paths)
     with threadpoolctl.threadpool_limits(2, user_api="blas"):
         outside = counts()
+        if min(outside) < 2:
+            pytest.skip("BLAS cannot run two threads here")
         with paper_generated._one_blas_thread():
-            assert counts() == [1] * len(outside)
+            assert counts() == [1] * len(paths)
             with paper_generated._one_blas_thread():
-                assert counts() == [1] * len(outside)
-            assert counts() == [1] * len(outside)
+                assert counts() == [1] * len(paths)
+            assert counts() == [1] * len(paths)
         assert counts() == outside
     assert counts() == before
 
