@@ -5,7 +5,7 @@
 # model-sha256: badf1380da7a0a50a4cb1facd34304f5c31e7d71a132c98b12f14860e2f71faf
 # sources: ["secondary_suspension.py", "reference-vehicle.toml"]
 # sources-sha256: aca79501eb497e81bba329ad1d6e28d0a0a363e0c82ce10c8c453fb0d5c006a2
-# file-sha256: c257d51885f88994ccc9b7e1a7e98ca718c77311108fe024859fe2d42d27e9a2
+# file-sha256: 25e516b383f70d3967f862e034c4df33fea55ae549804b42bf8bccc0d4b7bdaa
 # ---- body ----
 """secondary_suspension: 2 hydraulic damper(s) and 4 coil spring(s) between a blocked carbody and a driven bogie
 
@@ -603,6 +603,8 @@ def _frequencies(f_hz):
     if f.ndim != 1 or f.size == 0:
         raise ValueError(f"{MODEL}: f_hz must be a non-empty 1-D array of frequencies [Hz], "
                          f"got shape {np.shape(f_hz)}")
+    if f.min() >= 0 and f.max() < _F_LIMIT:    # all in range (a NaN fails both): done
+        return f
     bad = ~np.isfinite(f) | (f < 0)
     if np.any(bad):
         raise ValueError(f"{MODEL}: f_hz must be finite and >= 0 [Hz], got "
@@ -830,8 +832,8 @@ def _probe(s, mats, Y):
     Wc = Kf + sv * Cf + s2 * Mf                         # [Z, -R]
     Wa = abs(Kf) + a * abs(Cf) + a2 * abs(Mf)           # [|Z|, |R|] entry by entry
     Wa += _ETA
-    Zi = np.linalg.inv(Wc[..., :n])
-    X = Zi @ Wc[..., n:]
+    Z = Wc[..., :n]
+    X = np.linalg.solve(Z, Wc[..., n:])
     X = -X
     aX = abs(X)
     Yq = Yu = T = None
@@ -846,7 +848,8 @@ def _probe(s, mats, Y):
         else:
             Yq, Yu, T = Yq + yq, Yu + yu, T + t
     H = Yq @ X + Yu
-    dH = abs(Yq @ Zi) @ (Wa[..., :n] @ aX + Wa[..., n:]) + T
+    YZ = np.swapaxes(np.linalg.solve(np.swapaxes(Z, -1, -2), np.swapaxes(Yq, -1, -2)), -1, -2)
+    dH = abs(YZ) @ (Wa[..., :n] @ aX + Wa[..., n:]) + T      # (YZ = Yq Z^-1, by Z^T)
     # (*b, 1, o, i): the largest response in the entry's units over the probes (or 1e-6 of
     # the terms an output sums: one that cancels to zero, e.g. the force of a spring on a
     # node it alone holds, is zero to within the rounding of its terms)
@@ -868,8 +871,9 @@ def _residue(s, A, B, Cp, Dp, chunk=None):
     ``A`` is real, so its eigenvalues come in conjugate pairs with conjugate
     residues; each pair (and each real eigenvalue, with weight 1/2) is summed as
     ``(alpha + j w beta) / ((a^2 + b^2 - w^2) + 2 j a w)`` for ``lam = -a + j b``
-    with real ``alpha, beta``: half the terms of the plain sum, in real arithmetic.
-    Returns the response and a condition estimate of the eigenvector matrix (inf for a
+    with real ``alpha, beta``: half the terms of the plain sum, as real coefficients on
+    one complex basis.
+    Returns the response and the 1-norm condition of the eigenvector matrix (inf for a
     set whose ``A`` is not finite or whose eigenvectors are singular: its response is
     not to be used).  :func:`_eigen` then :func:`_residue_sum`.
     """
@@ -883,129 +887,209 @@ def _eigen(A, B):
     eigenvalue), and the 1-norm condition of the eigenvector matrix (inf for a set whose
     ``A`` is not finite or whose eigenvectors are singular).
 
+    Only the kept rows of ``V^-1`` are formed, by one solve with ``V^T`` (the other row of
+    a pair is their conjugate, as ``A`` is real): ``||V^-1||_1``, the largest column sum
+    of ``|V^-1|``, is ``max_j sum_k 2 weight_k |V^-1_kj|`` over them.  (A set of a batch
+    with fewer eigenvalues with ``Im >= 0`` than the others is padded with ones with ``Im
+    < 0`` at weight 0.)
+
     Returns ``((lam, V, W, weight), cond)``.
     """
     ok = np.all(np.isfinite(A), axis=(-2, -1))
     if not np.all(ok):                  # computed on zeros, flagged, never used
         A = np.where(ok[..., None, None], A, 0.0)
     lam, V = np.linalg.eig(A)
-    try:
-        Vinv = np.linalg.inv(V)
+    low = lam.imag < 0
+    if lam.ndim == 1:                   # one set: its eigenvalues with Im >= 0
+        order = np.flatnonzero(~low)
+    else:                               # Im >= 0 first; a set with fewer pads with Im < 0
+        keep = int(np.max(np.sum(~low, axis=-1), initial=0))
+        order = np.argsort(low, axis=-1, kind="stable")[..., :keep]
+    ns = A.shape[-1]
+    norm = np.abs(V).sum(axis=-2).max(axis=-1)                          # ||V||_1
+    E = (np.arange(ns)[:, None] == order[..., None, :]).astype(float)   # (*b, n, k)
+    Vt = np.swapaxes(V, -1, -2)
+    try:                                # (V^-1)^T E: the kept rows of V^-1, transposed
+        Ui = np.linalg.solve(Vt, E)
     except np.linalg.LinAlgError:       # a defective set: the others are still good
-        Vf = V.reshape((-1,) + V.shape[-2:])
-        Vinv = np.empty_like(Vf)
+        Vf, Ef = Vt.reshape((-1, ns, ns)), E.reshape((-1,) + E.shape[-2:])
+        Ui = np.empty(Ef.shape, V.dtype)
         sing = np.zeros(Vf.shape[0], bool)
         for k in range(Vf.shape[0]):
             try:
-                Vinv[k] = np.linalg.inv(Vf[k])
+                Ui[k] = np.linalg.solve(Vf[k], Ef[k])
             except np.linalg.LinAlgError:
-                Vinv[k], sing[k] = np.eye(V.shape[-1]), True
-        Vinv = Vinv.reshape(V.shape)
+                Ui[k], sing[k] = Ef[k], True
+        Ui = Ui.reshape(E.shape)
         ok = ok & ~sing.reshape(ok.shape)
-    cond = np.abs(V).sum(axis=-2).max(axis=-1) * np.abs(Vinv).sum(axis=-2).max(axis=-1)
-    cond = np.where(ok, cond, _INF)
-    order = np.argsort(-lam.imag, axis=-1, kind="stable")
-    keep = int(np.max(np.sum(lam.imag >= 0, axis=-1), initial=0))
-    order = order[..., :keep]
-    lam = np.take_along_axis(lam, order, axis=-1)
-    V = np.take_along_axis(V, order[..., None, :], axis=-1)
-    W = np.take_along_axis(Vinv @ B, order[..., :, None], axis=-2)      # (*b, k, i)
-    weight = np.where(lam.imag > 0, 1.0, np.where(lam.imag == 0, 0.5, 0.0))
-    return (lam, V, W, weight), cond
+    if lam.ndim == 1:
+        lam, V = lam[order], V[:, order]
+    else:
+        lam = np.take_along_axis(lam, order, axis=-1)
+        V = np.take_along_axis(V, order[..., None, :], axis=-1)
+    W = np.swapaxes(Ui, -1, -2) @ B                                      # (*b, k, i)
+    weight = 0.5 * np.sign(lam.imag) + 0.5                   # 1, 1/2 (real), 0 (padding)
+    cond = norm * np.max(np.abs(Ui) @ (2 * weight)[..., :, None], axis=(-2, -1))
+    return (lam, V, W, weight), np.where(ok, cond, _INF)
+
+
+def _residue_plan():
+    """The rows of the residue sum, fixed by the model: per order ``p`` of ``_ORDERS``, the
+    outputs whose order-p map has any term (``_YC[p]``, and the force outputs ``_P`` for
+    p < 2); every other output's ``Cp[p]`` and ``Dp[p]`` row is exactly zero.
+
+    Returns ``(rows, plan, unset)``: ``rows`` indexes the outputs of the orders stacked
+    (``p``-th block of ``len(OUTPUTS)``); ``plan`` holds per order ``(p, seg, dst,
+    first)``: its rows' span in the stacked rows times inputs, where they go among the
+    (output, input) entries (a slice when consecutive), and whether no earlier order
+    wrote there; ``unset`` the entries that no order writes (zero).
+    """
+    no, ni = len(OUTPUTS), len(INPUTS)
+    rows, plan, done, lo = [], [], np.zeros(no * ni, bool), 0
+    for j, p in enumerate(_ORDERS):
+        live = np.any(_YC[p] != 0, axis=1)
+        if p < 2:
+            live = live | np.any(_P != 0, axis=1)
+        r = np.flatnonzero(live)
+        rows.append(j * no + r)
+        e = (r[:, None] * ni + np.arange(ni)).reshape(-1)
+        dst = (slice(int(e[0]), int(e[-1]) + 1) if e.size and e[-1] - e[0] + 1 == e.size
+               else e)
+        plan.append((p, slice(lo, lo + e.size), dst, not np.any(done[e])))
+        done[e] = True
+        lo += e.size
+    return np.concatenate(rows), plan, np.flatnonzero(~done)
+
+
+_RESIDUE_ROWS, _RESIDUE_PLAN, _RESIDUE_UNSET = _residue_plan()
 
 
 def _residue_sum(s, lam, V, W, weight, Cp, Dp, chunk=None):
     """The residue sum of :func:`_residue` over ``s`` from :func:`_eigen`'s parts.
 
-    Per pair ``(alpha + j w beta) (u' - j v')`` with ``u' + j v' = (u + j v) / (u^2 +
-    v^2)``, ``u = a^2 + b^2 - w^2``, ``v = 2 a w``: the real part is ``[alpha beta] @ [u';
-    w v']`` and the imaginary part ``[beta -alpha] @ [w u'; v']``, two products on one
-    work array per pass.  A pass covers up to 2**19 elements: long runs of frequencies
-    (the whole grid of the reference vehicle) for a group of sets, as the count of numpy
-    calls, not their size, is the cost of small products.
+    A pair's (or a real pole's, at weight 1/2) terms ``R / (s - lam) + conj(R) / (s -
+    conj(lam))`` are ``(alpha + s beta) / z`` with ``z = (s - lam) (s - conj(lam)) = (a^2 +
+    b^2 - w^2) + 2 j a w`` (``lam = -a + j b``, ``s = j w``) and real ``alpha = 2 Re(R (a +
+    j b))``, ``beta = 2 Re(R)``: per pass, one complex reciprocal ``Q = 1 / z`` (poles x
+    frequencies, with a row of ones for ``D``) and one real product ``[alpha D; beta 0] @
+    Q`` on its real view gives ``sum alpha Q + D`` and ``sum beta Q``; then ``s^p (.. +
+    s ..)`` per order.  Only the outputs of each order whose map has terms
+    (``_RESIDUE_ROWS``) are summed.  A pass covers up to 2**16 (pole, frequency)
+    elements: the whole grid of the reference vehicle, or runs of ``chunk`` frequencies
+    for a group of sets (the count of numpy calls, not their size, is the cost of small
+    products; the work arrays are reused across passes).
     """
     keep = lam.shape[-1]
     bshape = lam.shape[:-1]
     nb = int(np.prod(bshape)) if bshape else 1
-    no, ni = Cp[_ORDERS[0]].shape[-2], W.shape[-1]
-    q = no * ni                                     # rows: orders x outputs x inputs
-    R = np.concatenate([((Cp[p] @ V)[..., :, None, :] * np.swapaxes(W, -1, -2)[..., None, :, :])
-                        .reshape(bshape + (q, keep)) for p in _ORDERS], axis=-2)
-    a, b = -lam.real, lam.imag
-    w2 = 2 * weight[..., None, :]
-    alpha = w2 * (a[..., None, :] * R.real - b[..., None, :] * R.imag)
-    beta = w2 * R.real
-    nn = R.shape[-2]
-    c_re = np.concatenate([alpha, beta], axis=-1).reshape(nb, nn, 2 * keep)
-    c_im = np.concatenate([beta, -alpha], axis=-1).reshape(nb, nn, 2 * keep)
-    mod2 = (a * a + b * b).reshape(nb, keep, 1)
-    a2 = 2 * a.reshape(nb, keep, 1)
-    Dq = [np.broadcast_to(Dp[p], bshape + Dp[p].shape[-2:]).reshape(nb, q, 1)
-          for p in _ORDERS]
+    no, ni, nf = len(OUTPUTS), W.shape[-1], s.size
+    rows = _RESIDUE_ROWS
+    if len(_ORDERS) > 1:
+        Cs = np.concatenate([Cp[p] for p in _ORDERS], axis=-2)[..., rows, :]
+        Ds = np.concatenate([Dp[p] for p in _ORDERS], axis=-2)[..., rows, :]
+    else:
+        Cs, Ds = Cp[_ORDERS[0]][..., rows, :], Dp[_ORDERS[0]][..., rows, :]
+    nl = rows.size
+    nn = nl * ni                                    # rows of the sum: live outputs x inputs
+    Wt = np.swapaxes(W, -1, -2)                     # (*b, i, k)
+    Wf = np.concatenate([Wt * -lam.conj()[..., None, :], Wt], axis=-2)
+    Wf *= 2 * weight[..., None, :]                  # (*b, 2 i, k): 2 w (a + j b) W, 2 w W
+    G = np.empty((nb, 2, nl, ni, keep + 1))         # [alpha D; beta 0]
+    G[..., :keep] = ((Cs @ V).reshape(nb, 1, nl, 1, keep)
+                     * Wf.reshape(nb, 2, 1, ni, keep)).real
+    G[:, 0, :, :, keep] = np.broadcast_to(Ds, bshape + (nl, ni)).reshape(nb, nl, ni)
+    G[:, 1, :, :, keep] = 0.0
+    G = G.reshape(nb, 2 * nn, keep + 1)
+    mod2 = (lam.real * lam.real + lam.imag * lam.imag).reshape(nb, keep, 1)
+    a2 = (-2 * lam.real).reshape(nb, keep, 1)
     w = s.imag
     ww = w * w
-    budget = 2 ** 19                  # elements of the work array [u'; w v'; w u'; v']
+    nww = -ww
+    budget = 2 ** 16                  # elements of the basis Q per pass
     if chunk is None:
-        chunk = int(min(s.size, max(256, budget // max(1, 4 * keep))))
-    group = max(1, budget // max(1, 4 * keep * chunk))          # sets per pass
-    out = np.empty((nb, q, s.size), complex)
+        chunk = int(min(nf, max(256, budget // (keep + 1))))
+    group = max(1, min(nb, budget // ((keep + 1) * chunk)))     # sets per pass
+    out = np.empty((nb, no * ni, nf), complex)
+    if _RESIDUE_UNSET.size:
+        out[:, _RESIDUE_UNSET] = 0.0
+    work = {}
     for g in range(0, nb, group):
-        G = slice(g, g + group)
-        gre, gim, gm2, ga2 = c_re[G], c_im[G], mod2[G], a2[G]
-        gD = [d[G] for d in Dq]
-        for k in range(0, s.size, chunk):
-            wk, wwk = w[k:k + chunk], ww[k:k + chunk]
-            P = np.empty((gre.shape[0], 4 * keep, wk.size))   # rows [u'; w v'; w u'; v']
-            u, wv, wu, v = (P[:, j * keep:(j + 1) * keep, :] for j in range(4))
-            np.subtract(gm2, wwk, out=u)         # Re of (a^2 + b^2 - w^2) + 2 j a w
-            np.multiply(ga2, wk, out=v)          # Im
-            np.multiply(u, u, out=wu)
-            np.multiply(v, v, out=wv)
-            wu += wv
-            np.reciprocal(wu, out=wu)
-            u *= wu
-            v *= wu
-            np.multiply(u, wk, out=wu)
-            np.multiply(v, wk, out=wv)
-            re = gre @ P[:, :2 * keep, :]        # (sets, nn, chunk)
-            im = gim @ P[:, 2 * keep:, :]
-            o = out[G, :, k:k + chunk]
-            for j, p in enumerate(_ORDERS):      # s^p (sum + D): s = j w, s^2 = -w^2
-                rj, ij = re[:, j * q:(j + 1) * q, :], im[:, j * q:(j + 1) * q, :]
-                rj += gD[j]
-                if p == 1:
-                    rj, ij = -wk * ij, wk * rj
-                elif p == 2:
-                    rj *= -wwk
-                    ij *= -wwk
-                if j == 0:
-                    o.real[...], o.imag[...] = rj, ij
+        ng = min(group, nb - g)
+        gm2, ga2, gG = mod2[g:g + ng], a2[g:g + ng], G[g:g + ng]
+        for k in range(0, nf, chunk):
+            wk, sk = w[k:k + chunk], s[k:k + chunk]
+            n = wk.size
+            if (ng, n) not in work:                     # reused by the passes of one size
+                Q = np.empty((ng, keep + 1, n), complex)
+                Q[:, keep] = 1.0
+                work[ng, n] = Q, np.empty((ng, 2 * nn, 2 * n))
+            Q, P = work[ng, n]
+            z = Q[:, :keep]
+            np.subtract(gm2, ww[k:k + chunk], out=z.real)   # (s - lam)(s - conj(lam))
+            np.multiply(ga2, wk, out=z.imag)
+            np.reciprocal(z, out=z)
+            np.matmul(gG, Q.view(float), out=P)
+            Pc = P.view(complex)
+            A, Bs = Pc[:, :nn], Pc[:, nn:]          # sum alpha / z + D, sum beta / z
+            Bs *= sk
+            o = out[g:g + ng, :, k:k + n]
+            for p, seg, dst, first in _RESIDUE_PLAN:    # s^p (A + s B) into its entries
+                a, b = A[:, seg], Bs[:, seg]
+                if first and type(dst) is slice:
+                    if p == 0:
+                        np.add(a, b, out=o[:, dst])
+                    else:
+                        a += b
+                        np.multiply(a, sk if p == 1 else nww[k:k + chunk], out=o[:, dst])
+                    continue
+                a += b
+                if p:
+                    a *= sk if p == 1 else nww[k:k + chunk]
+                if first:
+                    o[:, dst] = a
                 else:
-                    o.real += rj
-                    o.imag += ij
-    return out.reshape(bshape + (no, ni, s.size))
+                    o[:, dst] += a
+    return out.reshape(bshape + (no, ni, nf))
 
 
 _CONTROLLER = []
+
+
+def _one_thread(libs):
+    """The body of :func:`_one_blas_thread`'s context: the BLAS libraries ``libs``
+    (threadpoolctl's controllers) at one thread inside, each restored to its own count
+    after (a generator for ``contextlib.contextmanager``: one per use, so it nests)."""
+    old = [lib.get_num_threads() for lib in libs]
+    for lib, n in zip(libs, old):
+        if n is not None and n != 1:
+            lib.set_num_threads(1)
+    try:
+        yield
+    finally:
+        for lib, n in zip(libs, old):
+            if n is not None and n != 1:
+                lib.set_num_threads(n)
 
 
 def _one_blas_thread():
     """Limit BLAS to one thread (threadpoolctl, when installed) around the FRF work.
 
     These products are small: with two OpenBLAS threads and the other core busy the
-    residue sum was measured 15x slower than with one.  The controller (a scan of the
-    loaded libraries) is made once.
+    residue sum was measured 15x slower than with one.  The BLAS libraries (a scan of the
+    loaded libraries) are found once; each call then reads and sets their thread counts
+    directly (3 us, where threadpoolctl's ``limit``, which reads every library's full
+    description each time, took 7 us).
     """
     if not _CONTROLLER:
+        import contextlib
         try:
             from threadpoolctl import ThreadpoolController
-            _CONTROLLER.append(ThreadpoolController())
+            libs = ThreadpoolController().select(user_api="blas").lib_controllers
         except ImportError:  # numpy alone: run as configured
-            _CONTROLLER.append(None)
-    if _CONTROLLER[0] is None:
-        import contextlib
-        return contextlib.nullcontext()
-    return _CONTROLLER[0].limit(limits=1, user_api="blas")
+            libs = []
+        _CONTROLLER.append((list(libs), contextlib.contextmanager(_one_thread)))
+    libs, limited = _CONTROLLER[0]
+    return limited(libs)
 
 
 def frf(f_hz, method="auto", **params):
