@@ -115,7 +115,7 @@ CASES = [
     Case("generated frf", "0 Hz with method='residue' (a pole at the origin)",
          lambda: _held_by_a_dashpot().frf([0.0, 1.0], method="residue"), ValueError,
          ("singular", "f = 0 Hz")),
-    Case("generated frf", "method='residue' at 1e80 Hz (its sum overflows)",
+    Case("generated frf", "method='residue' at 1e80 Hz (its terms cancel beyond double precision)",
          lambda: _pv([1.0, 1e80], method="residue"), ValueError,
          ("method='residue'", "not accurate", "'auto'")),
     Case("generated to_ss", "damping so small that the state matrices overflow",

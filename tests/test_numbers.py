@@ -478,8 +478,9 @@ def test_zero_hz_is_the_static_value(call, paper):
 
 def test_residue_method_raises_where_it_would_be_wrong(paper, paper_exact):
     """method='residue' is checked like auto but raises instead of falling back: at 1e80 Hz
-    its sum overflows ((a^2 + b^2 - w^2)^2 > 1.8e308) and gives 0 for the accelerations,
-    which tend to a constant there; auto falls back to the direct solve and is right."""
+    the accelerations, which tend to a constant there, are s^2 times pole terms of order
+    1/w, whose cancellation double precision cannot hold (the error is many times the
+    value); auto falls back to the direct solve and is right."""
     f = np.array([1.0, 1e80])
     with pytest.raises(ValueError, match="method='residue' is not accurate.*'auto'"):
         paper.frf(f, method="residue")
