@@ -19,7 +19,7 @@ from symrail.codegen import build
 from symrail.components import (Dashpot, HydraulicDamper, Input, KelvinVoigt, Mass, Node,
                                 RigidBeam, Spring)
 from symrail.model import Model
-from symrail.outputs import Acceleration, Displacement
+from symrail.outputs import Acceleration, Displacement, Force
 
 
 def _beam(with_nodes):
@@ -104,3 +104,24 @@ def test_a_huge_body_mass_is_not_returned_as_zero():
     assert np.max(np.abs(direct - closed)) <= 1e-14 * np.abs(closed).max()
     H = mod.frf(f, method="condensed", m_m=m_)[0, 0]      # all zeros on the reviewed engine
     assert np.max(np.abs(H - closed)) <= 1e-10 * np.abs(closed).max()
+
+
+def test_a_model_without_dofs_is_answered_or_refused_not_a_zero_division():
+    """DEFECT: a model with no dofs (a spring between two inputs, its force an output: the
+    response is the static k (u1 - u2) at every frequency) passes _structure_of (one
+    component, r = 0, no internal dofs), and _condensed sizes its chunks by
+    ``2 ** 15 // (nsets * height)`` with height 0: ZeroDivisionError, neither an answer nor
+    frf's ValueError.  Reference: the closed form F = k (z_u1 - z_u2) on u2 (the spring's
+    tension, positive up on its lower end b = u2: symrail.conventions), and the direct solve."""
+    k_ = 1e5
+    model = Model("static_spring")
+    model.add(Input("u1"), Input("u2"), Spring("k", a="u1", b="u2", k=k_),
+              Displacement("z1", at="u1"))
+    model.add(Force("F", elements=("k",), on="u2"))
+    mod = build(model)
+    f = np.linspace(0.0, 30.0, 50)
+    direct = mod.frf(f, method="direct")
+    closed = np.array([[1.0, 0.0], [k_, -k_]])[:, :, None] * np.ones(f.size)
+    assert np.allclose(direct, closed, rtol=1e-15, atol=0.0)
+    H = mod.frf(f, method="condensed")          # ZeroDivisionError on the reviewed engine
+    assert np.allclose(H, closed, rtol=1e-15, atol=0.0)
