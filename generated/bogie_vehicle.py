@@ -5,7 +5,7 @@
 # model-sha256: d7785bc5f330ffad500f3f32e56962cc82af939f65c5ec63c851f8de1e98875b
 # sources: ["bogie_vehicle.py", "reference-vehicle.toml", "bogie-vehicle.toml"]
 # sources-sha256: 23d01f603f0eb15454b2f0d79a6dcffc1a3a616a5042b945b42753ebf79d89a0
-# file-sha256: cee43e5525a35a9dc4720c6af7c9fbed22c980ee55fe263be53f7d6195e4ef78
+# file-sha256: 6c222892674d798d61197363541fae14c95b30a69910aa4e7e72bde5fc7d42c8
 # ---- body ----
 """bogie_vehicle: in-plane carbody on two bogie frames with primary and secondary suspensions, four wheelset inputs
 
@@ -1642,17 +1642,28 @@ def _frf(f, p, shape, method="auto", index=None, full=None):
             bad = ~(_residue_error(H, ref, probe) < 1e-10)
             if not np.any(bad):
                 return H, est
+            k = int(np.argmax(np.reshape(bad, -1)))
             if method == "condensed":
-                k = int(np.argmax(np.reshape(bad, -1)))
                 raise ValueError(f"{MODEL}: method='condensed' is not accurate for "
                                  f"{_the_set(at, k)} against the direct solve at f = "
                                  f"{[float(x) for x in f[probe]]} Hz (tolerance 1e-10); "
-                                 f"method='auto' falls back to the residue sum there")
+                                 f"method='auto' solves that set directly")
+            if not shape:
+                H = _direct(s, mats, Y, at)
+            else:                              # the sets that disagree, directly
+                idx = np.nonzero(bad)
+                flat_idx = np.ravel_multi_index(idx, shape)
+                H[idx] = _direct(s, [m[idx] for m in mats],
+                                 [y[idx] if y.ndim > 2 else y for y in Y],
+                                 lambda j: at(int(flat_idx[j])))
+            _require_finite_response(H, f, p, shape, at)
+            return H, est
         elif method == "condensed":
             raise ValueError(f"{MODEL}: method='condensed' needs bodies with diagonal "
-                             f"matrices and components whose internal dofs are not coupled "
-                             f"to each other, acting through at most {_MAX_ATTACH} attachment "
-                             f"coordinates; this model is not of that form (use 'auto')")
+                             f"matrices and a mass of their own, components whose internal "
+                             f"dofs are not coupled to each other, acting on the bodies "
+                             f"through at most {_MAX_ATTACH} attachment coordinates; this "
+                             f"model is not of that form (use 'auto')")
         try:
             A, B, _, _, Cp, Dp, _, _ = _ss_raw(shape, *p, mck=mck, full=False)
         except ValueError:
@@ -1707,7 +1718,7 @@ def _residue_error(H, ref, probe):
 # bound on the rounding of every step is carried along; at a frequency where it exceeds
 # _BOUND (an undamped body mode at resonance, a near-singular pivot) the direct solve is used.
 
-_MAX_ATTACH = 3          # attachment coordinates beyond which the residue path is taken
+_MAX_ATTACH = 3          # attachment coordinates beyond which the model is not condensed
 _BOUND = 1e-11           # error bound accepted at a frequency (the contract is 1e-10)
 _CONDENSED_FROM = 40     # auto condenses above this many states (measured crossover: a
                          # 16-mode carbody, 52 states; the reference vehicle, 36, is 1.1x
@@ -1733,10 +1744,13 @@ def _blocks(pattern):
     return groups
 
 
-def _structure_of(pattern):
-    """The condensed path's index maps for a pattern of the local matrices, or None."""
+def _structure_of(pattern, massive):
+    """The condensed path's index maps for a pattern of the local matrices (``massive``:
+    the local coordinates with a mass of their own), or None."""
     n = len(DOFS)
     m = _L.shape[1] - n
+    if n == 0:
+        return None                          # no dofs: nothing to condense
     pattern = pattern | pattern.T
     body_loc, body_dof, comp = [], [], []
     for g in _blocks(pattern):
@@ -1744,7 +1758,8 @@ def _structure_of(pattern):
         dofs = np.argmax(Lg != 0, axis=1)
         one = (np.count_nonzero(Lg, axis=1) == 1) & (Lg[np.arange(g.size), dofs] == 1.0)
         diag = not np.any(pattern[np.ix_(g, g)] & ~np.eye(g.size, dtype=bool))
-        if diag and np.all(one) and np.all(dofs < n) and np.unique(dofs).size == g.size:
+        if (diag and np.all(one) and np.all(dofs < n) and np.unique(dofs).size == g.size
+                and np.all(massive[g])):      # a Node (no mass) is a component's dof
             body_loc += list(g)
             body_dof += list(dofs)
         else:
@@ -1759,8 +1774,9 @@ def _structure_of(pattern):
     for k in range(cl.size):
         row = LB[k]
         for j, u in enumerate(U):
-            if np.array_equal(row, u) or np.array_equal(row, -u):
-                cols.append((j, 1.0 if np.array_equal(row, u) else -1.0))
+            sign = 1.0 if np.array_equal(row, u) else -1.0 if np.array_equal(row, -u) else 0.0
+            if sign:
+                cols.append((j, sign))
                 break
         else:
             if not np.any(row):
@@ -1801,9 +1817,10 @@ def _structure(local):
     nz = [np.any(h != 0, axis=tuple(range(h.ndim - 2))) if h.ndim > 2 else h != 0
           for h in local]
     pattern = nz[0] | nz[1] | nz[2]
-    key = np.packbits(pattern).tobytes()
+    massive = np.diagonal(nz[0]).copy()
+    key = np.packbits(pattern).tobytes() + np.packbits(massive).tobytes()
     if key not in _STRUCTURES:
-        _STRUCTURES[key] = _structure_of(pattern)
+        _STRUCTURES[key] = _structure_of(pattern, massive)
     return _STRUCTURES[key]
 
 
@@ -1849,8 +1866,6 @@ def _reduced(st, owner):
     SG = np.zeros((r * m, len(pq)))
     for k, (x, y) in enumerate(pq):
         SG[pa[P[x]] * m + qu[Q[y]], k] = mult[lp[x]]
-    SA = np.zeros((r, P.size))
-    SA[pa[P], np.arange(P.size)] = mult[lp]
     SI = np.zeros((rep.size, P.size))
     SI[lp, np.arange(P.size)] = 1.0
     E = np.zeros((owner.size, rep.size))
@@ -1858,14 +1873,17 @@ def _reduced(st, owner):
     two = lambda pairs, k: np.array([t[k] for t in pairs], int)
     return {"rep": rep, "P": P, "Q": Q, "lp": lp, "lq": lq, "qu": qu[Q], "pa": pa[P],
             "pp1": two(pp, 0), "pp2": two(pp, 1), "pq1": two(pq, 0), "pq2": two(pq, 1),
-            "SW": SW, "SG": SG, "SA": SA, "SI": SI, "E": E}
+            "SW": SW, "SG": SG, "SI": SI, "E": E}
 
 
 def _inv(z, square=False):
     """``1 / z`` elementwise in real arithmetic (numpy's complex division is 4x slower);
-    with ``square``, also ``1 / |z|^2``."""
+    with ``square``, also ``1 / |z|^2``.  Where ``|z|^2`` is not a normal double (``|z|``
+    beyond 1.3e154 or below 1.5e-154) both are NaN: flagged, solved directly."""
     d = z.real * z.real
     d += z.imag * z.imag
+    if d.size and not (d.min() >= _TINY and d.max() <= _HUGE):
+        d[~((d >= _TINY) & (d <= _HUGE))] = np.nan     # |z|^2 out of range: not a result
     np.reciprocal(d, out=d)
     out = np.empty_like(z)
     np.multiply(z.real, d, out=out.real)
@@ -1923,11 +1941,14 @@ def _condensed(s, local, Y, st):
     """Outputs per unit input (*batch, o, i, f) by the condensed path, and per frequency
     a first-order bound on its relative error (*batch, f).
 
-    The bound follows the rounding of each step relative to the terms it sums: the
-    pivots ``z`` of the internal dofs and ``D`` of the bodies (``(|k| + w|c| + w^2|m|) /
-    |z|``), the condensed attachment stiffness ``W`` and forces ``G``, ``A = I + W P``
-    and the r x r solve (its condition).  Frequencies are taken in chunks that keep the
-    work arrays in cache; the bodies' part is computed once when every set shares it.
+    The bound follows the rounding of the solve, each step relative to the terms it sums:
+    the pivots ``z`` of the internal dofs and ``D`` of the bodies (``(|k| + w|c| +
+    w^2|m|) / |z|``), the condensed attachment stiffness ``W`` and forces ``G``, ``A = I +
+    W P`` and the r x r solve (its condition).  The output sums that follow (``-(Q D^-1) y
+    + Y_u``, a stroke's body-minus-track) are not in it: like the residue sum's, they are
+    judged against the direct solve at the probe frequencies.  Frequencies are taken in
+    chunks that keep the work arrays in cache; the bodies' part is computed once when
+    every set shares it.
     """
     B, inner, r, m, U, T, cl = (st[k] for k in ("B", "I", "r", "m", "U", "T", "cl"))
     nI, nB, n = inner.size, B.size, len(DOFS)
@@ -1961,8 +1982,8 @@ def _condensed(s, local, Y, st):
     H = np.empty(bs + (o, m, nf), complex)
     err = np.empty(bs + (nf,))
     nsets = int(np.prod(bs)) if bs else 1
-    height = max(nB, red["rep"].size, red["P"].size, r * max(r, m), o * r * len(_ORDERS))
-    chunk = max(64, 2 ** 15 // (nsets * height))       # work arrays of <= 512 KiB
+    height = max(1, nB, red["rep"].size, red["P"].size, r * max(r, m), o * r * len(_ORDERS))
+    chunk = max(64, 2 ** 15 // (nsets * height))     # work arrays of about 512 KiB at most
     w_all = np.ascontiguousarray(s.imag)
     for k in range(0, nf, chunk):
         w = w_all[k:k + chunk]
@@ -1971,7 +1992,7 @@ def _condensed(s, local, Y, st):
     return H, err
 
 
-def _condensed_chunk(w, c, dia, red, st, Q, Yi, Yu, bs, o):
+def _condensed_chunk(w, c, dia, red, st, Qo, Yi, Yu, bs, o):
     """:func:`_condensed` at the frequencies ``w`` [rad/s] (one chunk)."""
     r, m, U = st["r"], st["m"], st["U"]
     nB, nf = st["B"].size, w.size
@@ -1989,8 +2010,8 @@ def _condensed_chunk(w, c, dia, red, st, Q, Yi, Yu, bs, o):
         Zaa, Zau = _zc(c["AA"], w, w2), _zc(c["AU"], w, w2)   # (*b, r*r, f), (*b, r*m, f)
         Dz, tD = _zct(dia, w, w2)                           # (*b?, nB, f)
         Dinv, d2 = _inv(Dz, True)
-        q = tD * d2                     # |terms| / |D|^2: P's rounding; times |terms|,
-        eD2 = np.max(q * tD, axis=-2)   # the relative rounding of 1/D, squared
+        rD = tD * d2                    # |terms| / |D|^2: Pw's rounding; times |terms|,
+        eD2 = np.max(rD * tD, axis=-2)  # the relative rounding of 1/D, squared
         tw = t[..., red["pp1"], :] * vaI[..., red["pp2"], :]
         tg = t[..., red["pq1"], :] * vIu[..., red["pq2"], :]
         W = Zaa - _apply(red["SW"], tw, -2)
@@ -1999,39 +2020,39 @@ def _condensed_chunk(w, c, dia, red, st, Q, Yi, Yu, bs, o):
         eW = _zt(c["AA"], w, w2) + red["SW"] @ (abs(tw) * (2 + kI[..., red["lp"][red["pp1"]], :]))
         eG = _zt(c["AU"], w, w2) + red["SG"] @ (abs(tg) * (2 + kI[..., red["lp"][red["pq1"]], :]))
         UU = (U[:, None, :] * U[None, :, :]).reshape(r * r, nB)
-        P = _apply(UU, Dinv, -2)                            # (*b?, r*r, f)
-        eP = 2 * abs(UU) @ q                # absolute rounding of P (|terms| >= |D|)
-        aW, aP = abs(W), abs(P)
+        Pw = _apply(UU, Dinv, -2)                           # (*b?, r*r, f)
+        eP = 2 * abs(UU) @ rD               # absolute rounding of Pw (|terms| >= |D|)
+        aW, aP = abs(W), abs(Pw)
         A, eA = [], []
         for i in range(r):
             for j in range(r):
-                A.append(sum(W[..., i * r + q, :] * P[..., q * r + j, :] for q in range(r))
+                A.append(sum(W[..., i * r + t, :] * Pw[..., t * r + j, :] for t in range(r))
                          + (1.0 if i == j else 0.0))
-                eA.append(sum(eW[..., i * r + q, :] * aP[..., q * r + j, :]
-                              + aW[..., i * r + q, :] * eP[..., q * r + j, :]
-                              for q in range(r)))
+                eA.append(sum(eW[..., i * r + t, :] * aP[..., t * r + j, :]
+                              + aW[..., i * r + t, :] * eP[..., t * r + j, :]
+                              for t in range(r)))
         y, cond = _solve_list(A, [Gu[..., j::m, :] for j in range(m)], r)
         rel = np.max(np.stack([e / (abs(x) + 1e-300) for e, x in zip(eA, A)]), axis=0)
         rel = np.maximum(rel, np.max(eG / (abs(Gu) + 1e-300), axis=-2))
         err = err + cond * rel + np.sqrt(eD2)
-        # outputs on the bodies: -sum_b y_qb D_b^-1 (U^T y)_b = -(Q Dinv) y per order
+        # outputs on the bodies: -sum_b y_ob D_b^-1 (U^T y)_b = -(Qo Dinv) y per order
         Mq = None
-        for p, q in zip(_ORDERS, Q):
-            mq = _apply(q, Dinv, -2)                        # (*b?, o*r, f)
+        for p, qo in zip(_ORDERS, Qo):
+            mq = _apply(qo, Dinv, -2)                       # (*b?, o*r, f)
             mq = mq if p == 0 else mq * s_pow[p]
             Mq = mq if Mq is None else Mq + mq
         Mq = Mq.reshape(Mq.shape[:-2] + (o, r, nf))
         for j in range(m):
-            for q in range(r):
-                H[..., j, :] -= Mq[..., :, q, :] * y[j][..., q:q + 1, :]
+            for t in range(r):
+                H[..., j, :] -= Mq[..., :, t, :] * y[j][..., t:t + 1, :]
     for p, yu in zip(_ORDERS, Yu):
         H += yu[..., None] * s_pow[p] if p else yu[..., None]
     if any(np.any(yi) for yi in Yi):      # outputs on internal dofs: q_I = -(v a + v_u) / z
         num = np.zeros(bs + (red["rep"].size, m, nf), complex)
-        if r:                 # a = U x_B = -P y
+        if r:                 # a = U x_B = -Pw y
             for j in range(m):
-                a = -sum(P[..., red["pa"] * r + q, :] * y[j][..., q, :][..., None, :]
-                         for q in range(r))
+                a = -sum(Pw[..., red["pa"] * r + t, :] * y[j][..., t, :][..., None, :]
+                         for t in range(r))
                 num[..., :, j, :] += _apply(red["SI"], vaI * a, -2)
         num[..., red["lq"], red["qu"], :] += vIu
         qI = num * (-izI)[..., :, None, :]
@@ -2060,10 +2081,12 @@ def _solve_list(A, b, r):
                                 axis=-2))
         return out, cond
     Am = np.moveaxis(np.stack(A, axis=-2).reshape(A[0].shape[:-1] + (r, r, -1)), -1, -3)
-    out = [np.moveaxis(np.linalg.solve(Am, np.moveaxis(x, -1, -2)[..., None])[..., 0], -2, -1)
-           for x in b]
-    cond = (np.linalg.norm(Am, 1, axis=(-2, -1))
-            * np.linalg.norm(np.linalg.inv(Am), 1, axis=(-2, -1)))
+    try:
+        Ai = np.linalg.inv(Am)                                  # (..., f, r, r)
+    except np.linalg.LinAlgError:      # a singular frequency: NaN, solved directly there
+        Ai = np.full(Am.shape, np.nan, complex)
+    out = [np.moveaxis((Ai @ np.moveaxis(x, -1, -2)[..., None])[..., 0], -2, -1) for x in b]
+    cond = np.linalg.norm(Am, 1, axis=(-2, -1)) * np.linalg.norm(Ai, 1, axis=(-2, -1))
     return out, cond
 
 

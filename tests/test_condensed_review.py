@@ -13,6 +13,7 @@ References, each independent of the condensed path:
 """
 
 import numpy as np
+import pytest
 
 from conftest import direct_frf
 from symrail.codegen import build
@@ -43,7 +44,7 @@ def _beam(with_nodes):
 
 
 def test_a_node_joined_by_two_elements_is_condensed_like_a_dampers_node():
-    """DEFECT: a Node (massless, zero local matrices) passes _structure_of's body test (its
+    """Regression (a defect the review found, fixed): a Node (massless, zero local matrices) passes _structure_of's body test (its
     one local coordinate has an empty, hence "diagonal", pattern and an L row e_node), so
     it becomes a *body* dof with D = 0 and an attachment coordinate of its own instead of
     an internal dof.  Two nodes plus the beam's two points make r = 4 > _MAX_ATTACH, so
@@ -107,7 +108,7 @@ def test_a_huge_body_mass_is_not_returned_as_zero():
 
 
 def test_a_model_without_dofs_is_answered_or_refused_not_a_zero_division():
-    """DEFECT: a model with no dofs (a spring between two inputs, its force an output: the
+    """Regression (a defect the review found, fixed): a model with no dofs (a spring between two inputs, its force an output: the
     response is the static k (u1 - u2) at every frequency) passes _structure_of (one
     component, r = 0, no internal dofs), and _condensed sizes its chunks by
     ``2 ** 15 // (nsets * height)`` with height 0: ZeroDivisionError, neither an answer nor
@@ -123,5 +124,8 @@ def test_a_model_without_dofs_is_answered_or_refused_not_a_zero_division():
     direct = mod.frf(f, method="direct")
     closed = np.array([[1.0, 0.0], [k_, -k_]])[:, :, None] * np.ones(f.size)
     assert np.allclose(direct, closed, rtol=1e-15, atol=0.0)
-    H = mod.frf(f, method="condensed")          # ZeroDivisionError on the reviewed engine
-    assert np.allclose(H, closed, rtol=1e-15, atol=0.0)
+    # (was a ZeroDivisionError) refused with frf's ValueError: nothing to condense; auto
+    # answers it (a static model: D u at every frequency)
+    with pytest.raises(ValueError, match="not of that form"):
+        mod.frf(f, method="condensed")
+    assert np.allclose(mod.frf(f), closed, rtol=1e-15, atol=0.0)
