@@ -81,7 +81,7 @@ def _check_identifiers(model, params, imported):
 _INTERFACE_NAMES = {"MODEL", "DOFS", "STATES", "INPUTS", "INPUT_POSITIONS", "INPUT_UNITS",
                     "OUTPUTS", "OUTPUT_UNITS", "PARAMETERS", "UNITS", "DESCRIPTIONS",
                     "__all__", "_local_raw", "_shape", "_HM", "_HC", "_HK", "_local_sens",
-                    "_dH", "_N_SENS", "_SENS_P", "_SENS_H", "_SENS_I", "_SENS_J"}
+                    "_dH", "_N_SENS", "_SENS_P", "_SENS_H", "_SENS_I", "_SENS_J", "_TQ"}
 
 
 def _docstring(text: str) -> str:
@@ -243,12 +243,18 @@ def _layout(asm):
 
 
 def _structure(asm, layout):
-    """Inertial dofs (structural zero pattern of M), massless dofs with a first-order state
-    and condensed massless dofs (:func:`symrail.statespace.split_massless`, decided on
-    the massless block of C and K at generic parameter values)."""
+    """The reduction's coordinates: ``q = T y`` with the mass matrix ``diag(M_II, 0)`` in
+    ``y`` (:func:`symrail.statespace.mass_coordinates`, exact, from the components' local
+    mass matrices); the inertial coordinates ``R``, and the massless ones split into those
+    with a first-order state ``DD`` and the condensed ones ``SS``
+    (:func:`symrail.statespace.split_massless`, decided on the massless block of ``T^T C
+    T`` and ``T^T K T`` at generic parameter values).
+
+    Returns ``R, DD, SS, T`` (None when ``y = q``) and the coordinates' names.
+    """
     import numpy as np
 
-    from .statespace import generic_values, split_massless
+    from .statespace import generic_values, mass_coordinates, split_massless
     n = len(asm.dofs)
     maps = {}
     off = 0
@@ -268,11 +274,17 @@ def _structure(asm, layout):
                          f"Inerter joined to an Input puts the input's acceleration into the "
                          f"equations), which a proper state space does not have; join the "
                          f"inerter through a spring or damper, or use an AirSpring's m_pipe")
-    R = [i for i in range(n) if i in inertial]
-    massless = [i for i in range(n) if i not in inertial]
-    pos = {g: k for k, g in enumerate(massless)}
+    blocks = [(f"{type(loc.component).__name__} {loc.component.name!r}", loc.matrices["M"],
+               loc.maps) for loc in asm.locals]
+    coords = mass_coordinates(blocks, n, asm.dofs, asm.model.parameters(), asm.model.name)
+    R, massless = list(coords.inertial), list(coords.massless)
+    T = None if coords.T is None else np.array(coords.T.tolist(), dtype=float)
+    # the massless block of T^T C T, T^T K T: the entries on the dofs the massless
+    # coordinates move (themselves, and the inertial dofs T joins to them)
+    moved = sorted({g for j in massless for g in ([j] if T is None else np.nonzero(T[:, j])[0])})
+    pos = {g: k for k, g in enumerate(moved)}
     values = generic_values(asm.model.parameters())
-    block = {key: np.zeros((len(massless), len(massless))) for key in "CK"}
+    block = {key: np.zeros((len(moved), len(moved))) for key in "CK"}
     for key, i, j, expr in layout:
         if key == "M":
             continue
@@ -283,9 +295,11 @@ def _structure(asm, layout):
             for a, ca in rows:
                 for b, cb in cols:
                     block[key][a, b] += v * ca * cb
-    states, condensed = split_massless(block["C"], block["K"],
-                                       [asm.dofs[i] for i in massless], asm.model.name)
-    return R, [massless[k] for k in states], [massless[k] for k in condensed]
+    Tm = (np.eye(n) if T is None else T)[np.ix_(moved, massless)]
+    C, K = (Tm.T @ block[key] @ Tm for key in "CK")
+    states, condensed = split_massless(C, K, [asm.dofs[i] for i in massless], asm.model.name)
+    return (R, [massless[k] for k in states], [massless[k] for k in condensed], T,
+            coords.names)
 
 
 def generate_source(model, source: str = "", source_files=()) -> str:
@@ -302,7 +316,7 @@ def generate_source(model, source: str = "", source_files=()) -> str:
         raise ValueError(f"{model.name}: the model has no outputs; add Displacement, "
                          f"Velocity, Acceleration or Force outputs before generating")
     n_local, L, layout, YC, P = _layout(asm)
-    R, DD, SS = _structure(asm, layout)
+    R, DD, SS, T, coords = _structure(asm, layout)
     orders = tuple(k for k in range(3) if YC[k] or (P and k < 2))
     local_lines, imports = _local_function(params, layout)
     sens_consts, sens_lines, sens_imports = _sens_function(
@@ -311,8 +325,8 @@ def generate_source(model, source: str = "", source_files=()) -> str:
     _check_identifiers(model, params, funcs)
     if not isinstance(source, str):
         raise TypeError(f"generate_source: source must be a str, got {type(source).__name__}")
-    states = ([asm.dofs[i] for i in R] + [f"{asm.dofs[i]}_dot" for i in R]
-              + [asm.dofs[i] for i in DD])
+    states = ([coords[i] for i in R] + [f"{coords[i]}_dot" for i in R]
+              + [coords[i] for i in DD])
     N, no = len(asm.index), len(model.outputs)
     Pm = model.parameters()
     x_in, u_in = model.input_positions, model.input_units
@@ -380,6 +394,9 @@ def generate_source(model, source: str = "", source_files=()) -> str:
         *_coo("_P", (no, n_local), P),
         *[line for k in range(3) for line in _coo(f"_YC{k}", (no, N), YC[k])],
         "_YC = (_YC0, _YC1, _YC2)",
+        *_coo("_TQ", (0, 0) if T is None else T.shape,
+              [] if T is None else [(i, j, T[i, j]) for i in range(T.shape[0])
+                                    for j in range(T.shape[1]) if T[i, j] != 0]),
         *sens_consts,
         "",
         "",

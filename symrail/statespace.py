@@ -40,14 +40,15 @@ from __future__ import annotations
 
 import hashlib
 import itertools
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import sympy as sp
 
 from .model import ModelError
 
-__all__ = ["SymbolicStateSpace", "state_space", "split_massless", "generic_values"]
+__all__ = ["SymbolicStateSpace", "state_space", "split_massless", "generic_values",
+           "mass_coordinates", "MassCoordinates"]
 
 
 @dataclass(frozen=True)
@@ -183,6 +184,152 @@ def split_massless(C, K, names, system="model"):
     return [i for i in range(n) if i not in condensed], condensed
 
 
+@dataclass(frozen=True)
+class MassCoordinates:
+    """Coordinates ``y`` (``q = T y``) in which the mass matrix is ``diag(M_II, 0)``.
+
+    Attributes
+    ----------
+    inertial, massless : tuple of int
+        Dof indices ``I`` and ``J``: ``y_j = q_j`` for ``j`` in ``J`` (the massless
+        coordinates) and ``y_i = q_i + sum_j G[i, j] q_j`` for ``i`` in ``I`` (a dof's own
+        coordinate, or relative to massless dofs where inertia joins it to them).
+    T : sympy.ImmutableMatrix or None
+        ``q = T y`` (exact numbers), None when ``y = q``.  Its columns for ``I`` are unit
+        vectors, so ``(T^T M T)_II = M_II``; its columns for ``J`` span the null space of
+        ``M``.
+    names : tuple of str
+        Each coordinate's name: the dof's, or ``(n1-n2)`` for ``n1 - n2``.
+    """
+
+    inertial: tuple
+    massless: tuple
+    T: object
+    names: tuple
+
+
+def _term(coef, name):
+    c = float(coef)
+    sign = "-" if c < 0 else "+"
+    return sign + (name if abs(c) == 1.0 else f"{abs(c):.12g}*{name}")
+
+
+def _row_space(H, values, owner, system):
+    """Exact rows spanning the row space of a local mass matrix ``H`` (sympy), decided at
+    generic values; a ModelError when that space depends on the parameter values."""
+    num = np.array(H.xreplace(values), dtype=float)
+    n = num.shape[0]
+    sv = np.linalg.svd(num, compute_uv=False)
+    rank = int(np.sum(sv > _RANK_TOL * max(sv[0], 1e-300))) if sv[0] > 0 else 0
+    if rank == n:
+        return sp.eye(n)
+    ref = sp.Matrix(H).rref(simplify=True)[0]
+    rows = [ref.row(i) for i in range(ref.rows) if any(x != 0 for x in ref.row(i))]
+    if len(rows) != rank or any(x.free_symbols for r in rows for x in r):
+        raise ModelError(f"{system}: the inertia of {owner} acts along directions that depend "
+                         f"on its parameter values (its local mass matrix has rank {rank} of "
+                         f"{n} and a null space that moves with them), which a state space "
+                         f"cannot follow; declare that inertia as Inerter or Mass elements "
+                         f"between fixed points, whose directions the topology fixes")
+    return sp.Matrix.vstack(*rows)
+
+
+def mass_coordinates(blocks, n, names, parameters, system="model") -> MassCoordinates:
+    """Split the dofs' mass matrix into its range and its (structural) null space.
+
+    ``M = sum_e L_e^T H_e L_e`` over the components' local mass matrices ``H_e``, each
+    positive semi-definite, so ``null(M)`` is the intersection of the ``null(R_e L_e)``,
+    ``R_e`` rows spanning the row space of ``H_e``: a property of the topology (the maps
+    ``L_e``) alone for every positive value of the masses and inertances (symrail's mass
+    parameters are > 0; only damping ratios may be 0).  It is computed exactly (sympy
+    ``rref`` on the stacked rows, their numbers exact), after removing the dofs that a row
+    of one entry pins (a Mass, a body's modal mass).  Where the null space is spanned by
+    dofs no mass touches, ``T`` is None (the coordinates are the dofs); an Inerter between
+    two massless nodes gives the relative coordinate ``(n1-n2)`` an inertia and leaves
+    ``n2`` massless.
+
+    Parameters
+    ----------
+    blocks : sequence of (owner, H, maps)
+        A component's name (for messages), its local mass matrix (sympy) and its local
+        coordinates' maps ``{model coordinate index: coefficient}`` (indices >= ``n`` are
+        inputs and are left out: an inertia on an input is refused before).
+    n : int
+        Number of dofs.
+    names : sequence of str
+        The dofs' names.
+    parameters : dict
+        The model's parameters (for :func:`generic_values`).
+    system : str
+        Model name (for messages).
+    """
+    from .derive import _number
+    values = generic_values(parameters)
+    rows = []
+    for owner, H, maps in blocks:
+        if all(x == 0 for x in H):
+            continue
+        R = _row_space(sp.Matrix(H), values, owner, system)
+        for a in range(R.rows):
+            row = {}
+            for loc, coef in enumerate(R.row(a)):
+                if coef == 0:
+                    continue
+                for g, c in maps[loc].items():
+                    if g < n:
+                        row[g] = row.get(g, 0) + coef * _number(c)
+            row = {g: v for g, v in row.items() if v != 0}
+            if row:
+                rows.append(row)
+    pinned, rest = set(), [dict(r) for r in rows]
+    changed = True
+    while changed:                      # a row of one entry pins its dof (null vector 0 there)
+        changed = False
+        for r in rest:
+            live = {g: v for g, v in r.items() if g not in pinned}
+            if len(live) == 1:
+                pinned |= set(live)
+                changed = True
+        rest = [{g: v for g, v in r.items() if g not in pinned} for r in rest]
+        rest = [r for r in rest if r]
+    cols = sorted({g for r in rest for g in r})
+    G = {}
+    pivots = []
+    if cols:
+        ref, piv = sp.Matrix([[r.get(g, 0) for g in cols] for r in rest]).rref()
+        pivots = [cols[k] for k in piv]
+        for row, k in enumerate(piv):
+            G[cols[k]] = {cols[j]: ref[row, j] for j in range(len(cols))
+                          if j not in piv and ref[row, j] != 0}
+    inertial = sorted(pinned | set(pivots))
+    massless = [i for i in range(n) if i not in inertial]
+    coupled = any(G.values())
+    if not coupled:
+        return MassCoordinates(tuple(inertial), tuple(massless), None, tuple(names))
+    T = sp.eye(n)
+    shown = list(names)
+    for i, terms in G.items():
+        for j, c in terms.items():
+            T[i, j] = -c                  # q_i = y_i - sum_j G[i, j] y_j
+        if terms:
+            shown[i] = "(" + names[i] + "".join(_term(c, names[j]) for j, c in
+                                                sorted(terms.items())) + ")"
+    return MassCoordinates(tuple(inertial), tuple(massless), sp.ImmutableMatrix(T),
+                           tuple(shown))
+
+
+def system_mass_coordinates(system) -> MassCoordinates:
+    """:func:`mass_coordinates` of a :class:`~symrail.derive.SecondOrderSystem` (from its
+    components' local mass matrices; from ``M`` itself when it has none)."""
+    n = len(system.dofs)
+    if system._locals is not None:
+        blocks = [(f"{type(loc.component).__name__} {loc.component.name!r}",
+                   loc.matrices["M"], loc.maps) for loc in system._locals]
+    else:
+        blocks = [("the mass matrix", system.M, [{i: 1.0} for i in range(n)])]
+    return mass_coordinates(blocks, n, system.dofs, system.parameters, system.name)
+
+
 def _massless_split(system, massless):
     """``split_massless`` of a symbolic system's massless dofs (at generic values)."""
     values = generic_values(system.parameters)
@@ -191,10 +338,6 @@ def _massless_split(system, massless):
     states, condensed = split_massless(*block, [system.dofs[i] for i in massless],
                                        system.name)
     return [massless[i] for i in states], [massless[i] for i in condensed]
-
-
-def _zero_rows(mat, rows):
-    return [i for i in rows if all(x == 0 for x in mat.row(i))]
 
 
 def _inverse(mat, what, system):
@@ -227,8 +370,18 @@ def state_space(system) -> SymbolicStateSpace:
     if any(x != 0 for x in system.Mu):
         raise ModelError(f"{system.name}: a mass is coupled to an input (Mu != 0); inputs are "
                          f"massless prescribed-motion terminals")
-    massless = _zero_rows(M, range(n))
-    r = [i for i in range(n) if i not in massless]
+    coords = system_mass_coordinates(system)
+    if coords.T is not None:       # in y (q = T y): M = diag(M_II, 0), M_II unchanged
+        T = sp.Matrix(coords.T)
+        C, K = ((T.T * X * T).applyfunc(sp.expand) for X in (C, K))
+        Cu, Ku = ((T.T * X).applyfunc(sp.expand) for X in (Cu, Ku))
+        Y = tuple(sp.ImmutableMatrix((sp.Matrix(y[:, :n]) * T).applyfunc(sp.expand)
+                                     .row_join(sp.Matrix(y[:, n:]))) for y in system.Y)
+        system = replace(system, C=sp.ImmutableMatrix(C), K=sp.ImmutableMatrix(K),
+                         Cu=sp.ImmutableMatrix(Cu), Ku=sp.ImmutableMatrix(Ku), Y=Y,
+                         dofs=coords.names)
+    massless = list(coords.massless)
+    r = list(coords.inertial)
     dd, ss = _massless_split(system, massless)
     name = lambda idx: [system.dofs[i] for i in idx]  # noqa: E731
     x, allq, allu = r + dd, list(range(n)), list(range(m))
@@ -272,20 +425,9 @@ def state_space(system) -> SymbolicStateSpace:
         Cx, Cux = C.extract(x, x), Cu.extract(x, allu)
     nr, nd = len(r), len(dd)
     R, Dd = list(range(nr)), list(range(nr, nr + nd))
-    try:
-        Mi = _inverse(M.extract(r, r), "the mass matrix of the inertial dofs", system.name)
-    except ModelError:
-        Mg = np.array(M.extract(r, r).xreplace(generic_values(system.parameters)), dtype=float)
-        vec = np.abs(np.linalg.svd(Mg)[2][-1])
-        held = name([r[i] for i in range(len(r)) if vec[i] > 1e-6 * vec.max()])
-        raise ModelError(f"{system.name}: the mass matrix of the inertial dofs {held} is "
-                         f"singular: their inertia (e.g. an Inerter between dofs with no mass of "
-                         f"their own) belongs to a relative coordinate, and this state space "
-                         f"keeps each dof's own coordinate, so it cannot be built (the "
-                         f"generated module's frf still works); give one of them a mass, or "
-                         f"declare the inerter with its end stiffness as one component whose "
-                         f"internal dof is the relative coordinate (as AirSpring does)"
-                         ) from None
+    # M_II is invertible: its null vectors would be null vectors of M with no part in J
+    Mi = _inverse(M.extract(r, r), f"the mass matrix of the inertial coordinates {name(r)}",
+                  system.name)
     X = _inverse(Cx.extract(Dd, Dd), f"the damping between massless dofs {name(dd)}",
                  system.name)
     Krr, Krd, Kdr, Kdd = (Kx.extract(a, b) for a in (R, Dd) for b in (R, Dd))

@@ -66,6 +66,7 @@ INTERFACE = ("MODEL", "DOFS", "STATES", "INPUTS", "INPUT_POSITIONS", "INPUT_UNIT
              "_NONNEGATIVE", "_ORDERS", "_N_LOCAL", "_R", "_DD", "_SS")
 """The constants a generated module defines before its matrices, in the generator's order."""
 _MAPS = ("_L", "_P", "_YC0", "_YC1", "_YC2")
+_AFTER_YC = ("_TQ",)          # q = _TQ y, the reduction's coordinates (0 x 0: y = q)
 _LOCALS = ("_HM", "_HC", "_HK")
 _SENS_MAPS = ("_SENS_P", "_SENS_H", "_SENS_I", "_SENS_J")
 _SENS_NAMES = ("_local_sens", "_dH", "_N_SENS", *_SENS_MAPS)
@@ -336,19 +337,14 @@ def _check_module(body):
         if name == "PARAMETERS":
             parameters = [k.value for k in value.args[0].keys]
     for name in _MAPS:
-        node = s.take(name)
-        value = _assign(node, name)
-        if value is None or not (_call(value, lambda f: _attr(f, "np", "zeros"), 1)
-                                 and _shape(value.args[0])):
-            raise _Refused(node, f"expected `{name} = np.zeros((rows, cols))`")
-        node = s.peek()
-        if isinstance(node, ast.Assign) and _entries(node, name):
-            s.take(name)
+        _check_map(s, name)
     node = s.take("_YC")
     value = _assign(node, "_YC")
     if value is None or not (isinstance(value, ast.Tuple) and len(value.elts) == 3
                              and all(_name(e, f"_YC{k}") for k, e in enumerate(value.elts))):
         raise _Refused(node, "expected `_YC = (_YC0, _YC1, _YC2)`")
+    for name in _AFTER_YC:
+        _check_map(s, name)
     n_sens = _check_sens_maps(s, len(parameters), _n_local(body))
     node = s.take("_local_raw")
     _check_local(node, parameters, imported)
@@ -357,6 +353,19 @@ def _check_module(body):
     node = s.peek()
     if node is not None:
         raise _Refused(node, "nothing but the fixed engine may follow _local_sens")
+
+
+def _check_map(s, name):
+    """``name = np.zeros((rows, cols))``, optionally followed by ``name[[rows], [cols]] =
+    [numbers]``."""
+    node = s.take(name)
+    value = _assign(node, name)
+    if value is None or not (_call(value, lambda f: _attr(f, "np", "zeros"), 1)
+                             and _shape(value.args[0])):
+        raise _Refused(node, f"expected `{name} = np.zeros((rows, cols))`")
+    node = s.peek()
+    if isinstance(node, ast.Assign) and _entries(node, name):
+        s.take(name)
 
 
 def _n_local(body):
@@ -404,7 +413,8 @@ def _check_local(node, parameters, imported):
         raise _Refused(node, f"_local_raw's arguments {names[1:]} are not the PARAMETERS "
                              f"{parameters}")
     clash = sorted(set(parameters) & (imported | {"np", "_types", "_shape", *_LOCALS}
-                                      | set(INTERFACE) | set(_MAPS) | engine_names()))
+                                      | set(INTERFACE) | set(_MAPS) | set(_AFTER_YC)
+                                      | engine_names()))
     if clash or any(p.startswith("_") or not p.isascii() for p in parameters):
         raise _Refused(node, f"parameter names {clash or parameters} are names of the module")
     body = list(node.body)

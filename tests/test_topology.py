@@ -253,9 +253,10 @@ def test_dangling_dashpot_node_keeps_the_free_end_as_its_state():
     _close(module.frf(f, method="residue"), module.frf(f, method="direct"), 1e-9)
 
 
-def test_inerter_between_massless_nodes_refuses_a_state_space_but_frf_works():
+def test_inerter_between_massless_nodes_gets_a_state_space_in_the_relative_coordinate():
     # kb1 - inerter b - kb2: the inertia belongs to the relative coordinate n1 - n2, which
-    # a state space in the dofs' own coordinates cannot carry; refused by name, frf works
+    # carries the state (n2 is condensed); the closed form holds in frf, abcd, to_ss and the
+    # symbolic state space (tests/test_ss_rank.py: random networks with inerters)
     from symrail.components import Inerter
     P = dict(m=100.0, kb1=1e5, b=10.0, kb2=2e5, ks=1e4, cs=1e3)
     model = Model("bib")
@@ -272,11 +273,14 @@ def test_inerter_between_massless_nodes_refuses_a_state_space_but_frf_works():
     ref = (Zs / (P["m"] * sv ** 2 + Zs))[None, None, :]
     _close(module.frf(f), ref, 1e-9)
     _close(module.frf(f, method="direct"), ref, 1e-9)
-    for call in (module.to_ss, module.abcd):
-        with pytest.raises(ValueError, match=r"inertial dofs \['n1', 'n2'\] is singular"):
-            call()
-    with pytest.raises(ModelError, match=r"inertial dofs \['n1', 'n2'\] is singular"):
-        state_space(model.derive())
+    assert module.STATES == ("body", "(n1-n2)", "body_dot", "(n1-n2)_dot")
+    _close(_abcd_response(*module.abcd(), f), ref, 1e-9)
+    _close(control.frequency_response(module.to_ss(), 2 * np.pi * f).frdata, ref, 1e-7)
+    ss = state_space(model.derive())
+    assert ss.states == module.STATES
+    num = [np.array(mat.subs(model.derive().values()), dtype=float)
+           for mat in (ss.A, ss.B, ss.C, ss.D)]
+    _close(_abcd_response(*num, f), ref, 1e-9)
 
 
 @dataclass(frozen=True)
