@@ -121,6 +121,18 @@ CASES = [
     Case("generated to_ss", "damping so small that the state matrices overflow",
          lambda: generated("paper_vehicle").to_ss(c=1e-305), ValueError,
          ("paper_vehicle", "overflow", "'c'", "1e-305")),
+    # abcd / to_ss: the state space's own precision (tests/test_ss_rank.py)
+    Case("generated abcd", "bushing stiffness kb = 1e20 N/m (the reduction's kb - c (1/c) kb "
+         "cancels to 1e6 of 1e20)",
+         lambda: _module("paper_vehicle").abcd(kb=1e20), ValueError,
+         ("state space cannot be computed in double precision", "'kb' = 1e+20", "[N/m]",
+          "refused above 0.01")),
+    Case("generated to_ss", "bushing stiffness kb = 1e25 N/m",
+         lambda: _module("paper_vehicle").to_ss(kb=1e25), ValueError,
+         ("state space cannot be computed in double precision", "'kb' = 1e+25")),
+    Case("generated abcd", "one set of a batch with kb = 1e20 N/m",
+         lambda: _module("paper_vehicle").abcd(kb=[9.5e6, 1e20]), ValueError,
+         ("batch index (1,)", "'kb' = 1e+20")),
     Case("params.Parameter", "a subnormal default (few digits left)",
          lambda: __import__("symrail.params", fromlist=["x"]).Parameter("k", 1e-320), ValueError,
          ("k", "1e-320", ">= 2.23e-308")),

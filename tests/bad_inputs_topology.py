@@ -10,7 +10,7 @@ import sympy as sp
 
 from bad_inputs import Case, CliExit, cli  # noqa: F401
 from symrail.codegen import build, generate_source
-from symrail.components import (Actuator, Component, Dashpot, HydraulicDamper, Inerter, Input,
+from symrail.components import (Actuator, Component, Dashpot, HydraulicDamper, Input,
                                 Mass, ModalBody, Node, RigidBeam, Spring)
 from symrail.model import Model, ModelError
 from symrail.modaltable import ModalTable
@@ -63,13 +63,28 @@ def _free_pair():
                   _Pair("pair"), Displacement("x", at="m1"), name="free_pair")
 
 
-def _inerter_chain():
-    return _model(Input("u"), Mass("body", m=100.0), Node("n1"), Node("n2"),
-                  Spring("kb1", a="body", b="n1", k=1e5),
-                  Inerter("b", a="n1", b="n2", inertance=10.0),
-                  Spring("kb2", a="n2", b="u", k=2e5), Spring("ks", a="body", b="u", k=1e4),
-                  Dashpot("cs", a="body", b="u", c=1e3), Displacement("y", at="body"),
-                  name="inerter_chain")
+@dataclass(frozen=True)
+class _Lever(Component):
+    """Test-only: two massless internal dofs ``p``, ``q`` with kinetic energy
+    ``m (p' - r q')^2 / 2``: an inertia whose direction moves with the parameter ``r``."""
+
+    def dofs(self):
+        return ("p", "q")
+
+    def parameters(self):
+        from symrail.params import Parameter
+        return {"m": Parameter("m_lever", 2.0, "kg"), "r": Parameter("r_lever", 0.5, "-")}
+
+    def energies(self, z, v):
+        m, r = self.sym("m"), self.sym("r")
+        return sp.Rational(1, 2) * m * (v["p"] - r * v["q"]) ** 2, sp.S.Zero, sp.S.Zero
+
+
+def _lever():
+    return _model(Input("u"), Mass("m1", m=1.0), Spring("k", a="m1", b="u", k=1.0),
+                  _Lever("lever"), Spring("kp", a="lever.p", b="u", k=1.0),
+                  Spring("kq", a="lever.q", b="m1", k=1.0), Displacement("x", at="m1"),
+                  name="lever")
 
 
 def _table():
@@ -132,12 +147,12 @@ CASES = [
     Case("statespace.state_space", "two massless dofs joined only to each other by a dashpot",
          lambda: state_space(_free_pair().derive()), ModelError,
          ("'pair.p'", "'pair.q'", "cannot be condensed")),
-    Case("generated.to_ss", "an inerter between two massless nodes (inertia on a relative "
-         "coordinate)",
-         lambda: build(_inerter_chain()).to_ss(), ValueError,
-         ("inerter_chain", "mass matrix of the inertial dofs ['n1', 'n2'] is singular",
-          "frf() still works", "AirSpring")),
-    Case("statespace.state_space", "an inerter between two massless nodes",
-         lambda: state_space(_inerter_chain().derive()), ModelError,
-         ("['n1', 'n2'] is singular", "relative coordinate")),
+    Case("codegen.generate_source", "an inertia whose direction depends on a parameter "
+         "(kinetic energy m (p' - r q')^2 / 2)",
+         lambda: generate_source(_lever()), ModelError,
+         ("lever", "_Lever 'lever'", "directions that depend on its parameter values",
+          "rank 1 of 2", "Inerter or Mass elements")),
+    Case("statespace.state_space", "an inertia whose direction depends on a parameter",
+         lambda: state_space(_lever().derive()), ModelError,
+         ("_Lever 'lever'", "directions that depend on its parameter values")),
 ]
