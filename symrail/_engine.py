@@ -91,8 +91,9 @@ def _ss_raw(shape, *p, mck=None, full=True):
         if not np.all(sv[:, -1] > 1e-13 * sv[:, 0]):
             raise ValueError(f"{MODEL}: the mass matrix of the inertial coordinates "
                              f"{list(STATES[:nr])} is singular in double precision at these "
-                             f"parameter values (its condition number is above 1e13: masses "
-                             f"or inertances that far apart); frf(method='direct') solves the "
+                             f"parameter values (its condition number is above 1e13: a mass "
+                             f"or inertance of 0, or masses that far apart); frf(method='direct') "
+                             f"solves the "
                              f"second-order equations instead") from None
         raise ValueError(f"{MODEL}: the reduction to a state space is singular at these "
                          f"parameter values (the stiffness or damping that holds the massless "
@@ -478,7 +479,10 @@ def _ss_error(abcd, mck, rows):
     per entry (``eps / _SCE_STEP``) and taken 4 times (two samples, the larger one, and a
     factor 2 for the directions they miss), is the estimate: what the reduction's
     rounding does to the response, including the cancellations of its Schur complements
-    (a 1e20 N/m bushing in series with a damper: ``kb - c (1/c) kb``)."""
+    (a 1e20 N/m bushing in series with a damper: ``kb - c (1/c) kb``); and at least the
+    precision bound of the direct solve there (:func:`_probe`, over all outputs: a state
+    space made from the same matrices holds no more than they do, and abcd refuses where
+    frf does; the estimate alone missed the floor outputs' error at kb = 1e20 N/m)."""
     A, B, C, D = abcd
     f = _ss_frequencies(A)
     s = 2j * np.pi * f
@@ -510,6 +514,11 @@ def _ss_error(abcd, mck, rows):
                 return np.full(shape, _INF), f
             dev = np.maximum(dev, np.max(np.abs(H2 - H) / scale, axis=(-3, -2, -1)))
         err = 4.0 * dev * (_EPS / _SCE_STEP)
+        for j in range(s.size):   # and frf's bound there: what the formulation itself holds
+            try:
+                err = np.maximum(err, _probe(s[j:j + 1], mats, Y)[1][..., 0])
+            except np.linalg.LinAlgError:
+                continue          # Z singular at this frequency: an undamped pole
     return np.where(np.isnan(err), _INF, err), f
 
 
