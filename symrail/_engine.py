@@ -514,11 +514,14 @@ def _ss_error(abcd, mck, rows):
                 return np.full(shape, _INF), f
             dev = np.maximum(dev, np.max(np.abs(H2 - H) / scale, axis=(-3, -2, -1)))
         err = 4.0 * dev * (_EPS / _SCE_STEP)
-        for j in range(s.size):   # and frf's bound there: what the formulation itself holds
-            try:
-                err = np.maximum(err, _probe(s[j:j + 1], mats, Y)[1][..., 0])
-            except np.linalg.LinAlgError:
-                continue          # Z singular at this frequency: an undamped pole
+        try:                      # and frf's bound there: what the formulation itself holds
+            err = np.maximum(err, np.max(_probe(s, mats, Y)[1], axis=-1))
+        except np.linalg.LinAlgError:
+            for j in range(s.size):
+                try:
+                    err = np.maximum(err, _probe(s[j:j + 1], mats, Y)[1][..., 0])
+                except np.linalg.LinAlgError:
+                    continue      # Z singular at this frequency: an undamped pole
     return np.where(np.isnan(err), _INF, err), f
 
 
