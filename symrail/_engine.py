@@ -420,14 +420,28 @@ def _ss_checked(shape, p):
     return A, B, C, D, extra, mck
 
 
+def state_shift(**params):
+    """``G1`` (states x inputs): the physical quantities of the states are ``w = z + G1 u``
+    (``z`` the states of :func:`abcd` / ``to_ss``); zero rows for unshifted states.  E.g.
+    for a state at rest, ``z0 = w0 - G1 u0``."""
+    p, shape = _values(params)
+    with np.errstate(all="ignore"):
+        mck = _mck(shape, p)
+        _require_finite(mck[:6] + tuple(mck[6]), p, shape, _mck_raw, "matrices")
+        out = _ss_raw(shape, *p, mck=mck)
+    _require_finite((out[0], out[1], out[2], out[3], out[7]), p, shape, _ss_raw,
+                    "state-space matrices")
+    return out[7]
+
+
 def _ss_frequencies(A):
     """[Hz] where the state space is checked: the ends and quartiles of the magnitudes of
     its poles (over the batch; poles at 0, the drift of a node held only by dashpots, left
     out), each 3 % above its pole; 1 Hz for a static model."""
     w = np.abs(np.linalg.eigvals(A)).reshape(-1) if A.shape[-1] else np.zeros(0)
     w = w[np.isfinite(w)]
-    if w.size:
-        w = w[w > 1e-10 * np.median(w)]
+    if w.size:               # (and below 1e-6 rad/s: no dynamics of a vehicle, but the
+        w = w[(w > 1e-10 * np.median(w)) & (w > 1e-6)]    # rounding of a drift's 0)
     if not w.size:
         return np.array([1.0])
     w = np.sort(w)
