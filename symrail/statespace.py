@@ -1,10 +1,14 @@
 """Reduce the second-order form to a proper first-order state space, symbolically.
 
-From ``M q'' + C q' + K q = -(Cu u' + Ku u)`` the dofs are split into
+From ``M q'' + C q' + K q = -(Cu u' + Ku u)`` the reduction works in coordinates ``y``
+(``q = T y``, :func:`mass_coordinates`) where ``M`` is ``diag(M_rr, 0)``: the range of
+``M`` and its structural null space (``T = I``, ``y = q``, unless inertia joins dofs that
+have no mass of their own, e.g. an Inerter between two massless nodes, whose relative
+coordinate ``(n1-n2)`` then carries the inertia).  The coordinates are split into
 
-- ``r``: inertial dofs (a row in ``M``): position and velocity states;
-- ``d``: massless dofs that get one first-order state each (their position);
-- ``s``: massless dofs condensed out exactly.
+- ``r``: inertial coordinates: position and velocity states;
+- ``d``: massless coordinates that get one first-order state each (their position);
+- ``s``: massless coordinates condensed out exactly.
 
 The damping among the massless dofs, ``C_mm``, decides how many first-order states
 they need: its rank (the number of independent dashpot strokes among them).  Two
