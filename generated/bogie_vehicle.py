@@ -5,7 +5,7 @@
 # model-sha256: d7785bc5f330ffad500f3f32e56962cc82af939f65c5ec63c851f8de1e98875b
 # sources: ["bogie_vehicle.py", "reference-vehicle.toml", "bogie-vehicle.toml"]
 # sources-sha256: 23d01f603f0eb15454b2f0d79a6dcffc1a3a616a5042b945b42753ebf79d89a0
-# file-sha256: 4b069845ace09d337dbd745f096e7e281b3bf43ce9c271612800e27a9c678ce2
+# file-sha256: 1ce10bcdcb90a96077de5b40486e996ae718f34302d1ca99795a602f3091aa5b
 # ---- body ----
 """bogie_vehicle: in-plane carbody on two bogie frames with primary and secondary suspensions, four wheelset inputs
 
@@ -167,6 +167,7 @@ _YC1 = np.zeros((9, 28))
 _YC2 = np.zeros((9, 28))
 _YC2[[0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2, 2], [2, 0, 6, 7, 3, 4, 5, 1, 2, 0, 7, 3, 4, 5, 2, 0, 6, 7, 3, 4, 5, 1]] = [0.623994, 1.0, 0.896873, 0.098017, 0.95694, 0.849202, 0.162895, 8.75, -1.215644, 1.0, -1.0, -1.0, 1.0, -1.0, 0.623994, 1.0, -0.896873, 0.098017, 0.95694, 0.849202, 0.162895, -8.75]
 _YC = (_YC0, _YC1, _YC2)
+_TQ = np.zeros((0, 0))
 _N_SENS = 226
 _SENS_P = np.array([0, 1, 2, 2, 2, 3, 3, 4, 5, 5, 5, 6, 6, 7, 8, 8, 8, 9, 9, 10, 11, 11, 11, 12, 12, 13, 14, 14, 14, 15, 15, 16, 17, 17, 17, 18, 18, 19, 20, 20, 21, 21, 22, 22, 22, 22, 22, 22, 22, 22, 22, 22, 22, 22, 22, 22, 22, 22, 23, 23, 23, 23, 23, 23, 23, 23, 23, 23, 23, 23, 23, 23, 23, 23, 24, 24, 24, 24, 24, 24, 24, 24, 24, 24, 24, 24, 24, 24, 24, 24, 25, 25, 25, 25, 25, 25, 25, 25, 25, 25, 25, 25, 25, 25, 25, 25, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 26, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 27, 28, 28, 28, 28, 28, 28, 28, 28], dtype=int)
 _SENS_H = np.array([0, 0, 0, 1, 2, 1, 2, 1, 0, 1, 2, 1, 2, 1, 0, 1, 2, 1, 2, 1, 0, 1, 2, 1, 2, 1, 0, 1, 2, 1, 2, 1, 0, 1, 2, 1, 2, 1, 0, 0, 0, 0, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0], dtype=int)
@@ -653,8 +654,9 @@ def _local_sens(_shape, m_carbody_bounce, m_carbody_pitch, m_carbody_bending_1, 
 # defines: MODEL, DOFS, PARAMETERS, UNITS, _NONNEGATIVE, STATES, INPUTS, OUTPUTS,
 # INPUT_UNITS, OUTPUT_UNITS,
 # _ORDERS (derivative orders in the outputs), _L (local -> model coordinates),
-# _P (force-output selection), _YC (kinematic output maps), _R, _DD, _SS (inertial,
-# damped massless, undamped massless dofs) and _local_raw(shape, *p), which
+# _P (force-output selection), _YC (kinematic output maps), _TQ (q = _TQ y: the
+# reduction's coordinates; 0 x 0 when y = q), _R, _DD, _SS (inertial, damped massless,
+# undamped massless coordinates) and _local_raw(shape, *p), which
 # evaluates every component's local M, C, K (the generated, CSE'd part).
 # ---------------------------------------------------------------------------
 
@@ -680,14 +682,20 @@ def _ss_raw(shape, *p, mck=None, full=True):
     """Proper state space ``A, B, C, D``, the displacement form ``Cp, Dp`` and the
     output coefficients of the input derivatives (zero for a proper model).
 
-    The numeric twin of :func:`symrail.statespace.state_space`: the massless dofs
-    ``_SS`` condensed through the undamped combinations of their equations
+    The numeric twin of :func:`symrail.statespace.state_space`, in the coordinates
+    ``y`` (``q = _TQ y``) where the mass matrix is ``diag(M_RR, 0)``: the massless
+    coordinates ``_SS`` condensed through the undamped combinations of their equations
     (``rows_SS - C_SD C_DD^-1 rows_DD``; plainly ``K_SS`` when they carry no damping),
-    the massless dofs ``_DD`` one state each, and the input-derivative terms removed
-    by ``z = w - G1 u``.
+    the massless coordinates ``_DD`` one state each, and the input-derivative terms
+    removed by ``z = w - G1 u``.
     """
     M, C, K, Mu, Cu, Ku, Y = _mck_raw(shape, *p) if mck is None else mck
     n, m = M.shape[-1], Ku.shape[-1]
+    if _TQ.size:             # into y: T^T (C, K) T, T^T (Cu, Ku), Y T; M_RR is unchanged
+        TT = _TQ.T
+        C, K, Cu, Ku = TT @ C @ _TQ, TT @ K @ _TQ, TT @ Cu, TT @ Ku
+        Y = tuple(np.concatenate([y[..., :n] @ _TQ, np.broadcast_to(
+            y[..., n:], y.shape[:-1] + (m,))], axis=-1) for y in Y)
     R, DD, SS = _R, _DD, _SS
     X = np.concatenate([R, DD])
     allm, alln = np.arange(m), np.arange(n)
@@ -727,22 +735,16 @@ def _ss_raw(shape, *p, mck=None, full=True):
             raise np.linalg.LinAlgError("the mass matrix of the inertial dofs")
         Xd = np.linalg.inv(Cx[..., d, d]) if nd else np.zeros(shape + (0, 0))
     except np.linalg.LinAlgError:
-        if nr:
-            Mrr = _rows(M, R, R).reshape((-1, nr, nr))
-            _, sv, Vt = np.linalg.svd(Mrr)
-            k = int(np.argmin(sv[:, -1] / np.maximum(sv[:, 0], 1e-300)))
-            if not sv[k, -1] > 1e-12 * sv[k, 0]:
-                vec = np.abs(Vt[k, -1])
-                names = [DOFS[R[i]] for i in range(nr) if vec[i] > 1e-6 * vec.max()]
-                raise ValueError(
-                    f"{MODEL}: the mass matrix of the inertial dofs {names} is singular: their "
-                    f"inertia (e.g. an Inerter between dofs with no mass of their own) belongs "
-                    f"to a relative coordinate, and symrail's state space keeps each dof's own "
-                    f"coordinate, so it cannot be built; frf() still works (method='direct' "
-                    f"solves the second-order equations); for a state space give one of them "
-                    f"a mass, or declare the inerter with its end stiffness as one component "
-                    f"whose internal dof is the relative coordinate (as AirSpring does)"
-                ) from None
+        nr = R.size
+        sv = (np.linalg.svd(_rows(M, R, R).reshape((-1, nr, nr)), compute_uv=False)
+              if nr else np.ones((1, 1)))
+        if not np.all(sv[:, -1] > 1e-13 * sv[:, 0]):
+            raise ValueError(f"{MODEL}: the mass matrix of the inertial coordinates "
+                             f"{list(STATES[:nr])} is singular in double precision at these "
+                             f"parameter values (its condition number is above 1e13: a mass "
+                             f"or inertance of 0, or masses that far apart); frf(method='direct') "
+                             f"solves the "
+                             f"second-order equations instead") from None
         raise ValueError(f"{MODEL}: the reduction to a state space is singular at these "
                          f"parameter values (the stiffness or damping that holds the massless "
                          f"dofs {[DOFS[i] for i in np.concatenate([DD, SS])]} vanishes); "
@@ -1029,31 +1031,43 @@ def output_maps(**params):
 def abcd(**params):
     """State-space matrices ``A, B, C, D`` (``z' = A z + B u``, ``y = C z + D u``).
 
-    The states are named in ``STATES`` after the dofs they are built on: a dof's
-    displacement, its velocity (``<dof>_dot``) or a damper node's displacement.  Where
-    damping joins a dof to an input, its state is shifted, ``z = w - G1 u`` (see
-    :mod:`symrail.statespace`): e.g. the internal node of a damper whose dashpot is on a
-    moving input is stored relative to that input (node - u), and a velocity state of a
-    mass with a dashpot to an input is ``q' - (c/m) u``.  Set initial conditions with
-    that in mind; outputs (``C``, ``D``) are always the physical quantities.
+    The states are named in ``STATES`` after the coordinates they are built on: a dof's
+    displacement, its velocity (``<dof>_dot``), a damper node's displacement, or, where
+    an inerter joins dofs that have no mass of their own, their relative displacement
+    (``(n1-n2)``, ``(n1-n2)_dot``: the mass matrix is split into its range, which carries
+    the states, and its null space, the massless coordinates).  Where damping joins a dof
+    to an input, its state is shifted, ``z = w - G1 u`` (see :mod:`symrail.statespace`):
+    e.g. the internal node of a damper whose dashpot is on a moving input is stored
+    relative to that input (node - u), and a velocity state of a mass with a dashpot to
+    an input is ``q' - (c/m) u``.  Set initial conditions with that in mind; outputs
+    (``C``, ``D``) are always the physical quantities.
 
     Raises ``ValueError`` when an output needs an input derivative (no proper state
-    space exists for it; ``frf`` still works).
+    space exists for it; ``frf`` still works), and, as :func:`frf` does, when the state
+    space's response cannot be computed in double precision.
+
+    Warns
+    -----
+    UserWarning
+        When the estimated error of the state space's response exceeds 1e-8 of its
+        largest value in each unit (refused above 1e-2): see :func:`_ss_precision`.
     """
     p, shape = _values(params)
-    A, B, C, D, extra = _ss_checked(shape, p)
+    A, B, C, D, extra, mck = _ss_checked(shape, p)
     _require_proper(C, extra)
+    _ss_precision(shape, p, (A, B, C, D), mck, None)
     return A, B, C, D
 
 
 def _ss_checked(shape, p):
-    """``A, B, C, D`` and the input-derivative coefficients, every overflow refused per set."""
+    """``A, B, C, D``, the input-derivative coefficients and the second-order matrices,
+    every overflow refused per set."""
     with np.errstate(all="ignore"):         # an overflow is checked for, per set
         mck = _mck(shape, p)
         _require_finite(mck[:6] + tuple(mck[6]), p, shape, _mck_raw, "matrices")
         A, B, C, D, _, _, extra, G1 = _ss_raw(shape, *p, mck=mck)
     _require_finite((A, B, C, D, G1), p, shape, _ss_raw, "state-space matrices")
-    return A, B, C, D, extra
+    return A, B, C, D, extra, mck
 
 
 def state_shift(**params):
@@ -1068,6 +1082,165 @@ def state_shift(**params):
     _require_finite((out[0], out[1], out[2], out[3], out[7]), p, shape, _ss_raw,
                     "state-space matrices")
     return out[7]
+
+
+def _ss_frequencies(A):
+    """[Hz] where the state space is checked: the ends and quartiles of the magnitudes of
+    its poles (over the batch; poles at 0, the drift of a node held only by dashpots, left
+    out), each 3 % above its pole; 1 Hz for a static model."""
+    w = np.abs(np.linalg.eigvals(A)).reshape(-1) if A.shape[-1] else np.zeros(0)
+    w = w[np.isfinite(w)]
+    if w.size:               # (and below 1e-6 rad/s: no dynamics of a vehicle, but the
+        w = w[(w > 1e-10 * np.median(w)) & (w > 1e-6)]    # rounding of a drift's 0)
+    if not w.size:
+        return np.array([1.0])
+    w = np.sort(w)
+    return w[_probe_index(w)] * (1.03 / (2 * np.pi))
+
+
+_SCE_STEP = 2.0 ** -49               # relative size of the perturbations of _ss_error (8 eps)
+
+
+def _ss_response(s, A, B, C, D):
+    """``C (s I - A)^-1 B + D`` (*batch, o, i, f), each ``s I - A`` equilibrated by rows and
+    columns before the solve (so that a pole far from the others, e.g. -kb/c of a very
+    soft damper, does not spoil the solve: this measures the matrices, not the solver)."""
+    ns = A.shape[-1]
+    if not ns:                                  # a static model: y = D u at every s
+        return np.broadcast_to(D[..., None], D.shape + (s.size,))
+    Z = s[:, None, None] * np.eye(ns) - A[..., None, :, :]                 # (*b, f, ns, ns)
+    r = 1.0 / np.maximum(np.abs(Z).max(axis=-1, keepdims=True), 1e-300)     # rows
+    Z = Z * r
+    c = 1.0 / np.maximum(np.abs(Z).max(axis=-2, keepdims=True), 1e-300)     # columns
+    X = np.linalg.solve(Z * c, r * B[..., None, :, :])
+    X = np.swapaxes(c, -1, -2) * X
+    return np.moveaxis(C[..., None, :, :] @ X + D[..., None, :, :], -3, -1)
+
+
+_SCE_CACHE = {}
+
+
+def _sce_factors(shapes):
+    """Two fixed samples of the factors ``1 + _SCE_STEP r``, ``r`` uniform in [-1, 1] (a
+    seeded generator: the same every call), one array per matrix of ``shapes``."""
+    key = tuple(shapes)
+    if key not in _SCE_CACHE:
+        rng = np.random.default_rng(20240613)
+        _SCE_CACHE[key] = [[1.0 + _SCE_STEP * rng.uniform(-1.0, 1.0, sh) for sh in shapes]
+                           for _ in range(2)]
+    return _SCE_CACHE[key]
+
+
+def _ss_error(abcd, mck, rows):
+    """Per set, the estimated error of the state space's response relative to its largest
+    value in each unit (outputs of one unit per input of one unit) at the frequencies of
+    :func:`_ss_frequencies`, and those frequencies [Hz].
+
+    A small-sample statistical condition estimate (Kenney and Laub, SIAM J. Sci. Comput.
+    15(1), 1994): every entry of the second-order matrices and output maps is moved by a
+    fixed pseudo-random relative amount up to ``_SCE_STEP``, the state space is made again
+    from them, and the change of its response, scaled to a rounding of one unit roundoff
+    per entry (``eps / _SCE_STEP``) and taken 4 times (two samples, the larger one, and a
+    factor 2 for the directions they miss), is the estimate: what the reduction's
+    rounding does to the response, including the cancellations of its Schur complements
+    (a 1e20 N/m bushing in series with a damper: ``kb - c (1/c) kb``); and at least the
+    precision bound of the direct solve there (:func:`_probe`, over all outputs: a state
+    space made from the same matrices holds no more than they do, and abcd refuses where
+    frf does; the estimate alone missed the floor outputs' error at kb = 1e20 N/m)."""
+    A, B, C, D = abcd
+    f = _ss_frequencies(A)
+    s = 2j * np.pi * f
+    shape = A.shape[:-2]
+    with np.errstate(all="ignore"):
+        try:
+            H = _ss_response(s, A, B, C, D)
+        except np.linalg.LinAlgError:
+            return np.full(shape, _INF), f
+        mag = np.abs(H).max(axis=-1)                                     # (*b, o, i)
+        out_units = [OUTPUT_UNITS[OUTPUTS[r]] for r in rows]
+        scale = np.empty_like(mag)
+        for uo in set(out_units):
+            orow = np.array([k for k, u in enumerate(out_units) if u == uo])[:, None]
+            for ui in set(INPUT_UNITS.values()):
+                icol = np.array([i for i in range(len(INPUTS)) if INPUT_UNITS[INPUTS[i]] == ui])
+                scale[..., orow, icol] = mag[..., orow, icol].max(axis=(-2, -1),
+                                                                   keepdims=True)
+        scale = scale[..., None] + 1e-300
+        *mats, Y = mck
+        dev = np.zeros(shape)
+        for sample in _sce_factors([a.shape[-2:] for a in (*mats, *Y)]):
+            moved = [a * g for a, g in zip(mats, sample)]
+            moved_y = tuple(y * g for y, g in zip(Y, sample[len(mats):]))
+            try:
+                A2, B2, C2, D2, _, _, _, _ = _ss_raw(shape, mck=(*moved, moved_y))
+                H2 = _ss_response(s, A2, B2, C2[..., rows, :], D2[..., rows, :])
+            except (ValueError, np.linalg.LinAlgError):
+                return np.full(shape, _INF), f
+            dev = np.maximum(dev, np.max(np.abs(H2 - H) / scale, axis=(-3, -2, -1)))
+        err = 4.0 * dev * (_EPS / _SCE_STEP)
+        try:                      # and frf's bound there: what the formulation itself holds
+            err = np.maximum(err, np.max(_probe(s, mats, Y)[1], axis=-1))
+        except np.linalg.LinAlgError:
+            for j in range(s.size):
+                try:
+                    err = np.maximum(err, _probe(s[j:j + 1], mats, Y)[1][..., 0])
+                except np.linalg.LinAlgError:
+                    continue      # Z singular at this frequency: an undamped pole
+    return np.where(np.isnan(err), _INF, err), f
+
+
+def _ss_estimate(values, rows):
+    """:func:`_ss_error` of one parameter set (inf where the state space cannot be made)."""
+    with np.errstate(all="ignore"):
+        try:
+            mck = _mck_raw((), *values)
+            A, B, C, D, _, _, _, _ = _ss_raw((), *values, mck=mck)
+        except (OverflowError, ValueError, np.linalg.LinAlgError):
+            return _INF
+        if not all(np.all(np.isfinite(a)) for a in (A, B, C, D)):
+            return _INF
+        return float(_ss_error((A, B, C[rows], D[rows]), mck, rows)[0])
+
+
+def _ss_precision(shape, p, abcd, mck, rows):
+    """Warn (UserWarning, above 1e-8) or refuse (ValueError, above 1e-2) when the state
+    space's response is not accurate in double precision: the thresholds of :func:`frf`.
+
+    The estimate (:func:`_ss_error`) is checked at the ends and quartiles of the poles'
+    magnitudes: the direct solve's precision bound (:func:`_probe`, the limit of the
+    second-order formulation, which a state space derived from it cannot beat) plus the
+    deviation of ``C (s I - A)^-1 B + D`` from it, relative to the largest response in
+    each unit (what the reduction lost: e.g. a bushing of 1e20 N/m in series with a
+    damper gives a pole at -kb/c and the matrices' scales spread by 1e16).  The message
+    names the set and the parameters that cause it (:func:`_culprits`).
+    """
+    rows = list(range(len(OUTPUTS))) if rows is None else rows
+    if not rows:
+        return
+    est, f = _ss_error(abcd, mck, rows)
+    if np.all(est <= _WARN_ERROR):
+        return
+    flat = np.reshape(est, -1)
+    at = _where(None, shape)
+    if not np.all(flat <= _MAX_ERROR):
+        k = int(np.argmax(~(flat <= _MAX_ERROR)))
+        values = _set_values(p, shape, k)
+        text = _culprits(values, lambda v: not _ss_estimate(v, rows) <= _MAX_ERROR)
+        raise ValueError(f"{MODEL}: the state space cannot be computed in double precision "
+                         f"for {_the_set(at, k)}: its response would be wrong by up to "
+                         f"{float(flat[k]):.0e} of its largest value (estimated at f = "
+                         f"{[float(f'{x:.4g}') for x in f]} Hz; refused above {_MAX_ERROR:g}); "
+                         f"{text}")
+    import warnings
+    k = int(np.argmax(flat))
+    values = _set_values(p, shape, k)
+    text = _culprits(values, lambda v: not _ss_estimate(v, rows) <= _WARN_ERROR)
+    many = int(np.sum(~(flat <= _WARN_ERROR)))
+    sets = (f" ({many} of {flat.size} parameter sets; the worst{at(k)})" if shape else "")
+    warnings.warn(f"{MODEL}: the state space's response is accurate only to about "
+                  f"{float(flat[k]):.0e} of its largest value in each unit{sets}: in double "
+                  f"precision the model's stiffness, damping and mass scales spread too far; "
+                  f"{text}", UserWarning, stacklevel=_user_level())
 
 
 def _outputs_index(outputs):
@@ -1776,16 +1949,18 @@ def to_ss(outputs=None, **params):
     """python-control ``StateSpace`` with named states, inputs and outputs (scalar parameters).
 
     ``outputs``: names of the outputs to keep (default all), e.g. to leave out one that
-    has no proper state space.  States are named after their dofs and may be shifted by
-    the inputs where damping joins a dof to an input; see :func:`abcd` and
-    :func:`state_shift`.
+    has no proper state space.  States are named after their coordinates and may be
+    shifted by the inputs where damping joins a dof to an input; see :func:`abcd` and
+    :func:`state_shift`.  Warns or refuses, as :func:`abcd`, when the state space's
+    response is not accurate in double precision (for the outputs kept).
     """
     import control
     rows = _outputs_index(outputs)
     p, shape = _values(params, scalar=True)
-    A, B, C, D, extra = _ss_checked(shape, p)
+    A, B, C, D, extra, mck = _ss_checked(shape, p)
     C, D, extra = C[rows], D[rows], [Dj[rows] for Dj in extra]
     _require_proper(C, extra, rows)
+    _ss_precision(shape, p, (A, B, C, D), mck, rows)
     return control.ss(A, B, C, D, states=list(STATES), inputs=list(INPUTS),
                       outputs=[OUTPUTS[r] for r in rows], name=MODEL)
 
