@@ -5,7 +5,7 @@
 # model-sha256: 1c771e13d036c1e369b937e2db432f69c9db235a80180e89d27e6ef50c8d432f
 # sources: ["damper.py", "reference-vehicle.toml"]
 # sources-sha256: d1a77c108a24a872b8eef5aae99b501df288ee9d20561190f9abec8c411b47e5
-# file-sha256: d247f95a16f654f8e0e5d4c2cc4af151c6904f07f8094c178c1bc035bacb2e2c
+# file-sha256: 037077b8b994db1bf6013cf568ff32416a19f72bf8f7b61ceef5fa2bb484fbb0
 # ---- body ----
 """damper: 1 hydraulic damper(s) and 0 coil spring(s) between a blocked carbody and a driven bogie
 
@@ -771,7 +771,7 @@ def _direct(s, mats, Y, at=None):
         sk = sv[k:k + 256]
         Z, R = _dynamic(sk, mats)
         try:                 # rows are not equilibrated: with a 1e12 N/m bushing that loses
-            X = np.linalg.solve(Z, R)    # a factor 9 (2e-9 -> 1.8e-8 against mpmath)
+            X, _ = _solve_refined(Z, R, abs(Z))    # a factor 9 (2e-9 -> 1.8e-8 vs mpmath)
         except np.linalg.LinAlgError:
             _singular(Z, s[k:k + 256], at)
         eye = np.broadcast_to(np.eye(Ku.shape[-1]), X.shape[:-2] + (Ku.shape[-1],) * 2)
@@ -780,6 +780,28 @@ def _direct(s, mats, Y, at=None):
         out.append(H)
     H = np.concatenate(out, axis=-3)          # (*b, f, o, i)
     return np.moveaxis(H, -3, -1)             # (*b, o, i, f)
+
+
+def _solve_refined(Z, R, aZ):
+    """``Z^-1 R`` by LU (``np.linalg.solve``) with up to two steps of iterative refinement
+    where its componentwise backward error ``max |R - Z X| / (|Z| |X| + |R|)`` exceeds 4
+    eps (``aZ``: the magnitudes ``|Z|`` to measure it by).  Partial pivoting is backward
+    stable only normwise: on rows of very different scales (a damper node's j w c of
+    3e21 beside a carbody's 1e6, at c = 1e20 N s/m) it lost the small rows' digits, 4e-3
+    of the floor response against mpmath; one refinement step in working precision makes
+    LU componentwise backward stable (Skeel, Math. Comp. 35, 1980; Higham, *Accuracy and
+    Stability of Numerical Algorithms*, 2nd ed., section 12.2).  Returns ``X`` and the
+    backward error after refinement (per leading index)."""
+    X = np.linalg.solve(Z, R)
+    aR = abs(R)
+    for _ in range(3):
+        res = R - Z @ X
+        omega = np.max(abs(res) / (aZ @ abs(X) + aR + 1e-300), axis=(-2, -1), initial=0.0)
+        bad = (omega > 4 * _EPS) & np.isfinite(omega)    # (an overflow is reported later)
+        if _ == 2 or not np.any(bad):
+            return X, omega
+        X[bad] += np.linalg.solve(Z[bad], res[bad])
+    return X, omega
 
 
 def _singular(Z, s, at=None):
@@ -859,8 +881,7 @@ def _probe(s, mats, Y):
     Wa = abs(Kf) + a * abs(Cf) + a2 * abs(Mf)           # [|Z|, |R|] entry by entry
     Wa += _ETA
     Z = Wc[..., :n]
-    X = np.linalg.solve(Z, Wc[..., n:])
-    X = -X
+    X, omega = _solve_refined(Z, -Wc[..., n:], Wa[..., :n])
     aX = abs(X)
     Yq = Yu = T = None
     for p in _ORDERS:
@@ -875,7 +896,10 @@ def _probe(s, mats, Y):
             Yq, Yu, T = Yq + yq, Yu + yu, T + t
     H = Yq @ X + Yu
     YZ = np.swapaxes(np.linalg.solve(np.swapaxes(Z, -1, -2), np.swapaxes(Yq, -1, -2)), -1, -2)
-    dH = abs(YZ) @ (Wa[..., :n] @ aX + Wa[..., n:]) + T      # (YZ = Yq Z^-1, by Z^T)
+    dH = abs(YZ) @ (Wa[..., :n] @ aX + Wa[..., n:])          # (YZ = Yq Z^-1, by Z^T)
+    # the solve's own backward error, where refinement left it above eps, in place of eps
+    dH *= np.fmax(omega / _EPS, 1.0)[..., None, None]
+    dH += T
     # (*b, 1, o, i): the largest response in the entry's units over the probes (or 1e-6 of
     # the terms an output sums: one that cancels to zero, e.g. the force of a spring on a
     # node it alone holds, is zero to within the rounding of its terms)

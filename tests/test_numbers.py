@@ -490,3 +490,32 @@ def test_residue_method_raises_where_it_would_be_wrong(paper, paper_exact):
     # (120 digits: mpmath's LU needs each row above its norm x 10^-dps, and at 1e80 Hz the
     # masses' rows are 1e83 times the dampers' nodes')
     assert _block_error(H, paper_exact(f, dps=120)) < 1e-12
+
+
+def test_a_very_stiff_damper_is_solved_to_the_contract(paper, paper_exact):
+    """c = 1e20 N s/m: each damper node's row carries j w c ~ 3e21 beside the carbody's
+    ~1e6.  LU with partial pivoting is backward stable only normwise, and alone it lost
+    4e-3 of the floor response against mpmath here, silently (the precision bound assumes
+    a componentwise backward-stable solve); the refined solve (Skeel's one step of
+    iterative refinement) restores that, and every method agrees with the 40-digit
+    reference of the symbolic matrices to 1e-12."""
+    f = np.array([0.7, 4.76, 9.29, 17.0, 25.0])
+    acc = [i for i, o in enumerate(paper.OUTPUTS) if paper.OUTPUT_UNITS[o] == "m/s^2"]
+    ref = paper_exact(f, c=1e20)[acc]
+    # the case is hard for plain LU: without refinement the floor response is wrong
+    mats, Y = paper.mck(c=1e20), paper.output_maps(c=1e20)
+    plain = []
+    for fx in f:
+        w = 2 * np.pi * fx
+        Z = mats["K"] - w ** 2 * mats["M"] + 1j * w * mats["C"]
+        R = -(mats["Ku"] + 1j * w * mats["Cu"] - w ** 2 * mats["Mu"])
+        X = np.concatenate([np.linalg.solve(Z, R), np.eye(2)])
+        plain.append((Y[0] + 1j * w * Y[1] - w ** 2 * Y[2]) @ X)
+    plain = np.moveaxis(np.array(plain), 0, -1)[acc]
+    assert _block_error(plain, ref) > 1e-4
+    grid = np.concatenate([f, np.linspace(0.1, 30.0, 40)])      # > 24: the main path too
+    for method in ("auto", "direct", "residue", "condensed"):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            H = paper.frf(grid, method=method, c=1e20)[acc][..., :f.size]
+        assert _block_error(H, ref) < 1e-12, method
