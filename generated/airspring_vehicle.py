@@ -5,7 +5,7 @@
 # model-sha256: a99b49737cf14d31772cb377c248a23479101755544f89be07db148c4fa91951
 # sources: ["airspring_vehicle.py", "reference-vehicle.toml", "airspring-vehicle.toml"]
 # sources-sha256: bd30e68cb3d805ee2c4ccaef7144be63b4fb4ccb28397ad02727f465b7d31f2d
-# file-sha256: a30e326e79381d49f6e9e656266a661ba95d3610e56282615abfb3534e9190fd
+# file-sha256: eb4eeaa4a6e54580490bb567b38ff7503e45a4783925b1d63825e2693d947d5c
 # ---- body ----
 """airspring_vehicle: in-plane carbody on front and rear secondary suspensions of hydraulic dampers and air springs
 
@@ -1462,7 +1462,7 @@ def frf(f_hz, method="auto", **params):
     f_hz : array_like
         [Hz] frequencies (1-D, real, >= 0, below 2.1e153 where ``(2 pi f)^2`` overflows).
     method : str
-        ``"auto"`` (up to 40 states the residue sum, above them the condensed path where
+        ``"auto"`` (up to 100 states the residue sum, above them the condensed path where
         the model allows it; checked, with fallback), ``"residue"`` (the residue sum,
         checked the same way but raising instead of falling back), ``"condensed"`` (the
         bodies solved through their attachment coordinates, the components' internal dofs
@@ -1690,9 +1690,9 @@ def _residue_error(H, ref, probe):
 
 _MAX_ATTACH = 3          # attachment coordinates beyond which the model is not condensed
 _BOUND = 1e-11           # error bound accepted at a frequency (the contract is 1e-10)
-_CONDENSED_FROM = 40     # auto condenses above this many states (measured crossover: a
-                         # 16-mode carbody, 52 states; the reference vehicle, 36, is 1.1x
-                         # faster by the residue sum; benchmarks/run.py section 2c)
+_CONDENSED_FROM = 100    # auto condenses above this many states (measured, benchmarks/run.py
+                         # section 2c: the residue sum wins at 36 and 52 states, they tie at
+                         # 84, the condensed path is 1.4x faster at 148 and 3x at 420)
 _STRUCTURES = {}         # pattern of the local matrices -> structure (or None)
 
 
@@ -1953,7 +1953,7 @@ def _condensed(s, local, Y, st):
     err = np.empty(bs + (nf,))
     nsets = int(np.prod(bs)) if bs else 1
     height = max(1, nB, red["rep"].size, red["P"].size, r * max(r, m), o * r * len(_ORDERS))
-    chunk = max(64, 2 ** 15 // (nsets * height))     # work arrays of about 512 KiB at most
+    chunk = max(64, 2 ** 16 // (nsets * height))     # work arrays of about 1 MiB at most
     w_all = np.ascontiguousarray(s.imag)
     for k in range(0, nf, chunk):
         w = w_all[k:k + chunk]

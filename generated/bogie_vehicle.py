@@ -5,7 +5,7 @@
 # model-sha256: d7785bc5f330ffad500f3f32e56962cc82af939f65c5ec63c851f8de1e98875b
 # sources: ["bogie_vehicle.py", "reference-vehicle.toml", "bogie-vehicle.toml"]
 # sources-sha256: 23d01f603f0eb15454b2f0d79a6dcffc1a3a616a5042b945b42753ebf79d89a0
-# file-sha256: 98e03003fd63abc5f0c8d1420fc8354c89467ebce7c7bf2ee3d37105044ffb89
+# file-sha256: 8f5afb2db628b6c09dc0bac948883d4ae37a3621f285c78140e69d73b8d09ba8
 # ---- body ----
 """bogie_vehicle: in-plane carbody on two bogie frames with primary and secondary suspensions, four wheelset inputs
 
@@ -1689,7 +1689,7 @@ def frf(f_hz, method="auto", **params):
     f_hz : array_like
         [Hz] frequencies (1-D, real, >= 0, below 2.1e153 where ``(2 pi f)^2`` overflows).
     method : str
-        ``"auto"`` (up to 40 states the residue sum, above them the condensed path where
+        ``"auto"`` (up to 100 states the residue sum, above them the condensed path where
         the model allows it; checked, with fallback), ``"residue"`` (the residue sum,
         checked the same way but raising instead of falling back), ``"condensed"`` (the
         bodies solved through their attachment coordinates, the components' internal dofs
@@ -1917,9 +1917,9 @@ def _residue_error(H, ref, probe):
 
 _MAX_ATTACH = 3          # attachment coordinates beyond which the model is not condensed
 _BOUND = 1e-11           # error bound accepted at a frequency (the contract is 1e-10)
-_CONDENSED_FROM = 40     # auto condenses above this many states (measured crossover: a
-                         # 16-mode carbody, 52 states; the reference vehicle, 36, is 1.1x
-                         # faster by the residue sum; benchmarks/run.py section 2c)
+_CONDENSED_FROM = 100    # auto condenses above this many states (measured, benchmarks/run.py
+                         # section 2c: the residue sum wins at 36 and 52 states, they tie at
+                         # 84, the condensed path is 1.4x faster at 148 and 3x at 420)
 _STRUCTURES = {}         # pattern of the local matrices -> structure (or None)
 
 
@@ -2180,7 +2180,7 @@ def _condensed(s, local, Y, st):
     err = np.empty(bs + (nf,))
     nsets = int(np.prod(bs)) if bs else 1
     height = max(1, nB, red["rep"].size, red["P"].size, r * max(r, m), o * r * len(_ORDERS))
-    chunk = max(64, 2 ** 15 // (nsets * height))     # work arrays of about 512 KiB at most
+    chunk = max(64, 2 ** 16 // (nsets * height))     # work arrays of about 1 MiB at most
     w_all = np.ascontiguousarray(s.imag)
     for k in range(0, nf, chunk):
         w = w_all[k:k + chunk]

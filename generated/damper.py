@@ -5,7 +5,7 @@
 # model-sha256: 1c771e13d036c1e369b937e2db432f69c9db235a80180e89d27e6ef50c8d432f
 # sources: ["damper.py", "reference-vehicle.toml"]
 # sources-sha256: d1a77c108a24a872b8eef5aae99b501df288ee9d20561190f9abec8c411b47e5
-# file-sha256: 037077b8b994db1bf6013cf568ff32416a19f72bf8f7b61ceef5fa2bb484fbb0
+# file-sha256: e47f14f71e0998b4f5770cf126385ec03654a81234690eed0d1a1b37629d81e7
 # ---- body ----
 """damper: 1 hydraulic damper(s) and 0 coil spring(s) between a blocked carbody and a driven bogie
 
@@ -1150,7 +1150,7 @@ def frf(f_hz, method="auto", **params):
     f_hz : array_like
         [Hz] frequencies (1-D, real, >= 0, below 2.1e153 where ``(2 pi f)^2`` overflows).
     method : str
-        ``"auto"`` (up to 40 states the residue sum, above them the condensed path where
+        ``"auto"`` (up to 100 states the residue sum, above them the condensed path where
         the model allows it; checked, with fallback), ``"residue"`` (the residue sum,
         checked the same way but raising instead of falling back), ``"condensed"`` (the
         bodies solved through their attachment coordinates, the components' internal dofs
@@ -1378,9 +1378,9 @@ def _residue_error(H, ref, probe):
 
 _MAX_ATTACH = 3          # attachment coordinates beyond which the model is not condensed
 _BOUND = 1e-11           # error bound accepted at a frequency (the contract is 1e-10)
-_CONDENSED_FROM = 40     # auto condenses above this many states (measured crossover: a
-                         # 16-mode carbody, 52 states; the reference vehicle, 36, is 1.1x
-                         # faster by the residue sum; benchmarks/run.py section 2c)
+_CONDENSED_FROM = 100    # auto condenses above this many states (measured, benchmarks/run.py
+                         # section 2c: the residue sum wins at 36 and 52 states, they tie at
+                         # 84, the condensed path is 1.4x faster at 148 and 3x at 420)
 _STRUCTURES = {}         # pattern of the local matrices -> structure (or None)
 
 
@@ -1641,7 +1641,7 @@ def _condensed(s, local, Y, st):
     err = np.empty(bs + (nf,))
     nsets = int(np.prod(bs)) if bs else 1
     height = max(1, nB, red["rep"].size, red["P"].size, r * max(r, m), o * r * len(_ORDERS))
-    chunk = max(64, 2 ** 15 // (nsets * height))     # work arrays of about 512 KiB at most
+    chunk = max(64, 2 ** 16 // (nsets * height))     # work arrays of about 1 MiB at most
     w_all = np.ascontiguousarray(s.imag)
     for k in range(0, nf, chunk):
         w = w_all[k:k + chunk]

@@ -5,7 +5,7 @@
 # model-sha256: 2b62f7f400fc133322402d47b88d1221e3d8c53001035185db0f04e4c88a9fed
 # sources: ["paper_vehicle.py", "reference-vehicle.toml"]
 # sources-sha256: 75307c6d4dc397cff32d234148c50dcc36a987953739f86a6d03872353d029ce
-# file-sha256: 1206b8142d82124cd6554881d7dcecdc76553360d8a61f6da3bdacfb5a84fc9a
+# file-sha256: df5ac62c0f9c8994978364d4b78a96831c42b65e56ee60a5e683bf278db455d7
 # ---- body ----
 """paper_vehicle: in-plane carbody on front and rear secondary suspensions
 
@@ -1595,7 +1595,7 @@ def frf(f_hz, method="auto", **params):
     f_hz : array_like
         [Hz] frequencies (1-D, real, >= 0, below 2.1e153 where ``(2 pi f)^2`` overflows).
     method : str
-        ``"auto"`` (up to 40 states the residue sum, above them the condensed path where
+        ``"auto"`` (up to 100 states the residue sum, above them the condensed path where
         the model allows it; checked, with fallback), ``"residue"`` (the residue sum,
         checked the same way but raising instead of falling back), ``"condensed"`` (the
         bodies solved through their attachment coordinates, the components' internal dofs
@@ -1823,9 +1823,9 @@ def _residue_error(H, ref, probe):
 
 _MAX_ATTACH = 3          # attachment coordinates beyond which the model is not condensed
 _BOUND = 1e-11           # error bound accepted at a frequency (the contract is 1e-10)
-_CONDENSED_FROM = 40     # auto condenses above this many states (measured crossover: a
-                         # 16-mode carbody, 52 states; the reference vehicle, 36, is 1.1x
-                         # faster by the residue sum; benchmarks/run.py section 2c)
+_CONDENSED_FROM = 100    # auto condenses above this many states (measured, benchmarks/run.py
+                         # section 2c: the residue sum wins at 36 and 52 states, they tie at
+                         # 84, the condensed path is 1.4x faster at 148 and 3x at 420)
 _STRUCTURES = {}         # pattern of the local matrices -> structure (or None)
 
 
@@ -2086,7 +2086,7 @@ def _condensed(s, local, Y, st):
     err = np.empty(bs + (nf,))
     nsets = int(np.prod(bs)) if bs else 1
     height = max(1, nB, red["rep"].size, red["P"].size, r * max(r, m), o * r * len(_ORDERS))
-    chunk = max(64, 2 ** 15 // (nsets * height))     # work arrays of about 512 KiB at most
+    chunk = max(64, 2 ** 16 // (nsets * height))     # work arrays of about 1 MiB at most
     w_all = np.ascontiguousarray(s.imag)
     for k in range(0, nf, chunk):
         w = w_all[k:k + chunk]
