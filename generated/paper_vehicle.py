@@ -5,7 +5,7 @@
 # model-sha256: 2b62f7f400fc133322402d47b88d1221e3d8c53001035185db0f04e4c88a9fed
 # sources: ["paper_vehicle.py", "reference-vehicle.toml"]
 # sources-sha256: 75307c6d4dc397cff32d234148c50dcc36a987953739f86a6d03872353d029ce
-# file-sha256: df5ac62c0f9c8994978364d4b78a96831c42b65e56ee60a5e683bf278db455d7
+# file-sha256: 76f179dca1733c843232864b67856dbbcad4a134b75beeb6885636b7032e8c82
 # ---- body ----
 """paper_vehicle: in-plane carbody on front and rear secondary suspensions
 
@@ -1740,7 +1740,7 @@ def _frf(f, p, shape, method="auto", index=None, full=None):
             return H, est
         wide = method == "condensed" or method == "auto" and len(STATES) > _CONDENSED_FROM
         st = _structure(local) if wide else None
-        if st is not None:
+        if isinstance(st, dict):
             H = _condensed_checked(s, local, mats, Y, st, at)
             bad = ~(_residue_error(H, ref, probe) < 1e-10)
             if not np.any(bad):
@@ -1765,8 +1765,8 @@ def _frf(f, p, shape, method="auto", index=None, full=None):
             raise ValueError(f"{MODEL}: method='condensed' needs bodies with diagonal "
                              f"matrices and a mass of their own, components whose internal "
                              f"dofs are not coupled to each other, acting on the bodies "
-                             f"through at most {_MAX_ATTACH} attachment coordinates; this "
-                             f"model is not of that form (use 'auto')")
+                             f"through at most {_MAX_ATTACH} attachment coordinates; here {st} "
+                             f"(use 'auto')")
         try:
             A, B, _, _, Cp, Dp, _, _ = _ss_raw(shape, *p, mck=mck, full=False)
         except ValueError:
@@ -1779,26 +1779,56 @@ def _frf(f, p, shape, method="auto", index=None, full=None):
             return sum(s ** k * Dp[k][..., None] for k in _ORDERS), est
         H, cond = _residue(s, A, B, Cp, Dp)
         err = _residue_error(H, ref, probe)
-        bad = (cond > 1e9) | ~(err < 1e-10) | ~np.all(np.isfinite(H), axis=(-3, -2, -1))
+        finite = np.all(np.isfinite(H), axis=(-3, -2, -1))
+        bad = (cond > _COND_MAX) | ~(err < 1e-10) | ~finite
         if not np.any(bad):
             return H, est
+        if not np.all(finite):        # a pole on the grid: the direct solve names it
+            k = int(np.argmin(np.reshape(finite, -1)))
+            idx = np.unravel_index(k, shape) if shape else ()
+            nf = ~np.all(np.isfinite(H[idx]), axis=(-3, -2))
+            _direct(s[nf], [m_[idx] for m_ in mats], [y[idx] if y.ndim > 2 else y for y in Y],
+                    lambda j: at(k))
         if method == "residue":
             k = int(np.argmax(np.reshape(bad, -1)))
             ek, ck = float(np.reshape(err, -1)[k]), float(np.reshape(cond, -1)[k])
             raise ValueError(f"{MODEL}: method='residue' is not accurate for "
                              f"{_the_set(at, k)}: against the direct solve its error is "
                              f"{ek:.1e} of the peak at f = {[float(x) for x in f[probe]]} Hz "
-                             f"(tolerance 1e-10; eigenvector condition {ck:.1e}); "
-                             f"method='auto' falls back to the direct solve there")
+                             f"(tolerance 1e-10; eigenvector condition {ck:.1e}, accepted up "
+                             f"to {_COND_MAX:.0e}); method='auto' falls back to another "
+                             f"solve there")
         if not shape:
-            H = _direct(s, mats, Y, at)
+            H = _resolve(s, local, mats, Y, at)
         else:
             idx = np.nonzero(bad)
             flat_idx = np.ravel_multi_index(idx, shape)
-            H[idx] = _direct(s, [m[idx] for m in mats], [y[idx] for y in Y],
-                             lambda k: at(int(flat_idx[k])))
+            H[idx] = _resolve(s, [h[idx] for h in local], [m[idx] for m in mats],
+                              [y[idx] if y.ndim > 2 else y for y in Y],
+                              lambda k: at(int(flat_idx[k])))
         _require_finite_response(H, f, p, shape, at)
         return H, est
+
+
+def _resolve(s, local, mats, Y, at):
+    """The sets the residue sum cannot give: by the condensed path where the model allows
+    it and its bound and the direct probes accept it (much cheaper), else by the direct
+    solve at every frequency."""
+    st = _structure(local)
+    if isinstance(st, dict):
+        H = _condensed_checked(s, local, mats, Y, st, at)
+        probe = _probe_index(s.imag)
+        ref = _direct(s[probe], mats, Y, at)
+        ok = _residue_error(H, ref, probe) < 1e-10
+        if np.all(ok):
+            return H
+        if ok.ndim:
+            idx = np.nonzero(~ok)
+            flat = np.flatnonzero(~ok)
+            H[idx] = _direct(s, [m_[idx] for m_ in mats], [y[idx] if y.ndim > 2 else y for y in Y],
+                             lambda k: at(int(flat[k])))
+            return H
+    return _direct(s, mats, Y, at)
 
 
 def _residue_error(H, ref, probe):
@@ -1823,6 +1853,9 @@ def _residue_error(H, ref, probe):
 
 _MAX_ATTACH = 3          # attachment coordinates beyond which the model is not condensed
 _BOUND = 1e-11           # error bound accepted at a frequency (the contract is 1e-10)
+_COND_MAX = 1e5          # eigenvector condition above which a residue sum is not used: in
+                         # random sets scaled 10^U(-4, 4) every residue sum off by more than
+                         # 1e-10 between the probes (up to 2e-8) had a condition >= 1.4e5
 _CONDENSED_FROM = 100    # auto condenses above this many states (measured, benchmarks/run.py
                          # section 2c: the residue sum wins at 36 and 52 states, they tie at
                          # 84, the condensed path is 1.4x faster at 148 and 3x at 420)
@@ -1849,11 +1882,12 @@ def _blocks(pattern):
 
 def _structure_of(pattern, massive):
     """The condensed path's index maps for a pattern of the local matrices (``massive``:
-    the local coordinates with a mass of their own), or None."""
+    the local coordinates with a mass of their own), or why the model is not of its form
+    (a str)."""
     n = len(DOFS)
     m = _L.shape[1] - n
     if n == 0:
-        return None                          # no dofs: nothing to condense
+        return "it has no dofs"
     pattern = pattern | pattern.T
     body_loc, body_dof, comp = [], [], []
     for g in _blocks(pattern):
@@ -1870,7 +1904,7 @@ def _structure_of(pattern, massive):
     B = np.unique(np.array(body_dof, int))
     inner = np.setdiff1d(np.arange(n), B)
     if not comp:
-        return None
+        return "it has no components besides its bodies"
     cl = np.concatenate(comp)
     LB = _L[cl][:, B]
     U, cols = [], []
@@ -1886,7 +1920,8 @@ def _structure_of(pattern, massive):
                 cols.append(None)
                 continue
             if len(U) == _MAX_ATTACH:
-                return None
+                return (f"its components act on its bodies through more than {_MAX_ATTACH} "
+                        f"distinct attachment coordinates (points or combinations of dofs)")
             U.append(row.copy())
             cols.append((len(U) - 1, 1.0))
     r, nI = len(U), inner.size
@@ -1897,8 +1932,11 @@ def _structure_of(pattern, massive):
     T = np.hstack([G, _L[cl][:, inner], _L[cl][:, n:]])
     pt = (abs(T).T @ pattern[np.ix_(cl, cl)] @ abs(T)) > 0      # pattern of T^T H T
     a_, i_, u_ = np.arange(r), r + np.arange(nI), r + nI + np.arange(m)
-    if np.any(pt[np.ix_(i_, i_)] & ~np.eye(nI, dtype=bool)):
-        return None                          # two internal dofs coupled: not elementwise
+    coupled = pt[np.ix_(i_, i_)] & ~np.eye(nI, dtype=bool)
+    if np.any(coupled):                      # not condensable elementwise
+        i, j = (int(x[0]) for x in np.nonzero(coupled))
+        return (f"its internal dofs {DOFS[inner[i]]!r} and {DOFS[inner[j]]!r} (dofs without a "
+                f"body of their own) are coupled to each other")
     pa, pi = np.nonzero(pt[np.ix_(a_, i_)].T)[::-1]            # attachment-internal pairs
     qi, qu = np.nonzero(pt[np.ix_(i_, u_)])                     # internal-input pairs
     kinds = {}                   # internal dofs with the same pairs may be merged

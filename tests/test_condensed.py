@@ -177,3 +177,47 @@ def test_coupled_internal_dofs_are_not_condensed():
     mod = _built("secondary_suspension", bushings=2)
     with pytest.raises(ValueError, match="internal dofs are not coupled"):
         mod.frf(F, method="condensed")
+
+
+# a set of a seeded random search (parameters scaled by 10^U(-4, 4)) where the residue sum
+# was off by 2e-8 of the peak between the probes, silently, at an eigenvector condition of
+# 1e6 (accepted then up to 1e9); the direct solve and the condensed path agree to 1e-12
+HARD_SET = {"f_carbody_floor_15": 12.5, "f_carbody_floor_7": 0.00787, "m_carbody_floor_5": 1.2,
+            "zeta_carbody_floor_10": 0.462, "c": 134.0, "f_carbody_bending_1": 4.48e4,
+            "f_carbody_floor_3": 24.8, "zeta_carbody_floor_5": 0.0818}
+
+
+def test_an_ill_conditioned_residue_sum_is_not_used(monkeypatch):
+    mod = _generated("paper_vehicle")
+    f = np.linspace(0.1, 30.0, 500)
+    ref = direct_frf(f, mod.mck(**HARD_SET), mod.output_maps(**HARD_SET))
+    assert peak_error(mod.frf(f, method="condensed", **HARD_SET), ref).max() < 1e-11
+    assert peak_error(mod.frf(f, **HARD_SET), ref).max() < 1e-10       # auto: not residue
+    with pytest.raises(ValueError, match="eigenvector condition"):
+        mod.frf(f, method="residue", **HARD_SET)
+    monkeypatch.setattr(mod, "_COND_MAX", 1e9)        # the former acceptance: wrong here
+    assert peak_error(mod.frf(f, **HARD_SET), ref).max() > 1e-9
+
+
+def test_residue_names_an_undamped_resonance_between_the_probes():
+    """10 Hz (k = 4 pi^2 100 N/m on 1 kg) lies on the grid but not on a probe: the residue
+    sum is infinite there, and method='residue' says so as every method does."""
+    from symrail.components import Spring
+    model = Model("undamped")
+    model.add(Input("u"), Mass("body", m=1.0), Spring("k", a="body", b="u", k=4e2 * np.pi ** 2),
+              Displacement("x", at="body"))
+    mod = build(model)
+    f = np.linspace(0.0, 30.0, 301)
+    assert 10.0 in f and 10.0 not in f[mod._probe_index(f)]
+    for method in ("residue", "auto", "direct"):
+        with pytest.raises(ValueError, match="singular at f = 10 Hz"):
+            mod.frf(f, method=method)
+
+
+@pytest.mark.parametrize("name, options, why", [
+    ("bogie_vehicle", {}, "more than 3 distinct attachment coordinates"),
+    ("secondary_suspension", {"bushings": 2}, "are coupled to each other")])
+def test_a_refused_condensation_says_why(name, options, why):
+    mod = _built(name, **options) if options else _generated(name)
+    with pytest.raises(ValueError, match=why):
+        mod.frf(F, method="condensed")

@@ -126,6 +126,6 @@ def test_a_model_without_dofs_is_answered_or_refused_not_a_zero_division():
     assert np.allclose(direct, closed, rtol=1e-15, atol=0.0)
     # (was a ZeroDivisionError) refused with frf's ValueError: nothing to condense; auto
     # answers it (a static model: D u at every frequency)
-    with pytest.raises(ValueError, match="not of that form"):
+    with pytest.raises(ValueError, match="here it has no dofs"):
         mod.frf(f, method="condensed")
     assert np.allclose(mod.frf(f), closed, rtol=1e-15, atol=0.0)
