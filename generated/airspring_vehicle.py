@@ -5,7 +5,7 @@
 # model-sha256: a99b49737cf14d31772cb377c248a23479101755544f89be07db148c4fa91951
 # sources: ["airspring_vehicle.py", "reference-vehicle.toml", "airspring-vehicle.toml"]
 # sources-sha256: bd30e68cb3d805ee2c4ccaef7144be63b4fb4ccb28397ad02727f465b7d31f2d
-# file-sha256: 6c95afdc713d98ed94f9916e3c70aff2868c7490d6ef93d3863e18781b1e1754
+# file-sha256: 45df4a68072ac93558e4fa67a8b057aefe02264b73e4d0694e27b23ff6d12aad
 # ---- body ----
 """airspring_vehicle: in-plane carbody on front and rear secondary suspensions of hydraulic dampers and air springs
 
@@ -1006,8 +1006,10 @@ def _ss_precision(shape, p, abcd, mck, rows):
         raise ValueError(f"{MODEL}: the state space cannot be computed in double precision "
                          f"for {_the_set(at, k)}: its response would be wrong by up to "
                          f"{float(flat[k]):.0e} of its largest value (estimated at f = "
-                         f"{[float(f'{x:.4g}') for x in f]} Hz; refused above {_MAX_ERROR:g}); "
-                         f"{text}")
+                         f"{', '.join(dict.fromkeys(f'{x:.4g}' for x in np.sort(f)))} Hz; refused above "
+                         f"{_MAX_ERROR:g}); {text}; an element that much stiffer or softer "
+                         f"than those it meets is in effect rigid or absent: a value a few "
+                         f"decades closer to the others can be computed")
     import warnings
     k = int(np.argmax(flat))
     values = _set_values(p, shape, k)

@@ -5,7 +5,7 @@
 # model-sha256: d7785bc5f330ffad500f3f32e56962cc82af939f65c5ec63c851f8de1e98875b
 # sources: ["bogie_vehicle.py", "reference-vehicle.toml", "bogie-vehicle.toml"]
 # sources-sha256: 23d01f603f0eb15454b2f0d79a6dcffc1a3a616a5042b945b42753ebf79d89a0
-# file-sha256: c9fc2783754577d26deab14a83f0e365e3296f496d9021ba6548be2a3273164a
+# file-sha256: f7a0371e3f89ab4db3eaf17dd175ce7a2d3d6f205aba7b215f5a5e359382c5d0
 # ---- body ----
 """bogie_vehicle: in-plane carbody on two bogie frames with primary and secondary suspensions, four wheelset inputs
 
@@ -1233,8 +1233,10 @@ def _ss_precision(shape, p, abcd, mck, rows):
         raise ValueError(f"{MODEL}: the state space cannot be computed in double precision "
                          f"for {_the_set(at, k)}: its response would be wrong by up to "
                          f"{float(flat[k]):.0e} of its largest value (estimated at f = "
-                         f"{[float(f'{x:.4g}') for x in f]} Hz; refused above {_MAX_ERROR:g}); "
-                         f"{text}")
+                         f"{', '.join(dict.fromkeys(f'{x:.4g}' for x in np.sort(f)))} Hz; refused above "
+                         f"{_MAX_ERROR:g}); {text}; an element that much stiffer or softer "
+                         f"than those it meets is in effect rigid or absent: a value a few "
+                         f"decades closer to the others can be computed")
     import warnings
     k = int(np.argmax(flat))
     values = _set_values(p, shape, k)

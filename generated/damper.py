@@ -5,7 +5,7 @@
 # model-sha256: 1c771e13d036c1e369b937e2db432f69c9db235a80180e89d27e6ef50c8d432f
 # sources: ["damper.py", "reference-vehicle.toml"]
 # sources-sha256: d1a77c108a24a872b8eef5aae99b501df288ee9d20561190f9abec8c411b47e5
-# file-sha256: 800cad6cacb6f2a9ede364b082877a70281efd74ec32dcdea831d337da21db5f
+# file-sha256: 2b13658abecaec9d69ececa1af0c4d486398de669614a90f7747f2e558600598
 # ---- body ----
 """damper: 1 hydraulic damper(s) and 0 coil spring(s) between a blocked carbody and a driven bogie
 
@@ -694,8 +694,10 @@ def _ss_precision(shape, p, abcd, mck, rows):
         raise ValueError(f"{MODEL}: the state space cannot be computed in double precision "
                          f"for {_the_set(at, k)}: its response would be wrong by up to "
                          f"{float(flat[k]):.0e} of its largest value (estimated at f = "
-                         f"{[float(f'{x:.4g}') for x in f]} Hz; refused above {_MAX_ERROR:g}); "
-                         f"{text}")
+                         f"{', '.join(dict.fromkeys(f'{x:.4g}' for x in np.sort(f)))} Hz; refused above "
+                         f"{_MAX_ERROR:g}); {text}; an element that much stiffer or softer "
+                         f"than those it meets is in effect rigid or absent: a value a few "
+                         f"decades closer to the others can be computed")
     import warnings
     k = int(np.argmax(flat))
     values = _set_values(p, shape, k)

@@ -5,7 +5,7 @@
 # model-sha256: 2b62f7f400fc133322402d47b88d1221e3d8c53001035185db0f04e4c88a9fed
 # sources: ["paper_vehicle.py", "reference-vehicle.toml"]
 # sources-sha256: 75307c6d4dc397cff32d234148c50dcc36a987953739f86a6d03872353d029ce
-# file-sha256: 76f179dca1733c843232864b67856dbbcad4a134b75beeb6885636b7032e8c82
+# file-sha256: 84fdff073ac5809c4a15528df20888c356c23341d846c86cd9b7c370bd627d1e
 # ---- body ----
 """paper_vehicle: in-plane carbody on front and rear secondary suspensions
 
@@ -1139,8 +1139,10 @@ def _ss_precision(shape, p, abcd, mck, rows):
         raise ValueError(f"{MODEL}: the state space cannot be computed in double precision "
                          f"for {_the_set(at, k)}: its response would be wrong by up to "
                          f"{float(flat[k]):.0e} of its largest value (estimated at f = "
-                         f"{[float(f'{x:.4g}') for x in f]} Hz; refused above {_MAX_ERROR:g}); "
-                         f"{text}")
+                         f"{', '.join(dict.fromkeys(f'{x:.4g}' for x in np.sort(f)))} Hz; refused above "
+                         f"{_MAX_ERROR:g}); {text}; an element that much stiffer or softer "
+                         f"than those it meets is in effect rigid or absent: a value a few "
+                         f"decades closer to the others can be computed")
     import warnings
     k = int(np.argmax(flat))
     values = _set_values(p, shape, k)

@@ -5,7 +5,7 @@
 # model-sha256: badf1380da7a0a50a4cb1facd34304f5c31e7d71a132c98b12f14860e2f71faf
 # sources: ["secondary_suspension.py", "reference-vehicle.toml"]
 # sources-sha256: aca79501eb497e81bba329ad1d6e28d0a0a363e0c82ce10c8c453fb0d5c006a2
-# file-sha256: 9de1de96eebdb2b3a02cbb306f9e4eaa597dff620158d7a0f1c5e6e85207298a
+# file-sha256: 31c8b3b66ed5b8b59e61da1c8fdc6118b935c5ce1cb811dd940c92c96054bb4a
 # ---- body ----
 """secondary_suspension: 2 hydraulic damper(s) and 4 coil spring(s) between a blocked carbody and a driven bogie
 
@@ -843,8 +843,10 @@ def _ss_precision(shape, p, abcd, mck, rows):
         raise ValueError(f"{MODEL}: the state space cannot be computed in double precision "
                          f"for {_the_set(at, k)}: its response would be wrong by up to "
                          f"{float(flat[k]):.0e} of its largest value (estimated at f = "
-                         f"{[float(f'{x:.4g}') for x in f]} Hz; refused above {_MAX_ERROR:g}); "
-                         f"{text}")
+                         f"{', '.join(dict.fromkeys(f'{x:.4g}' for x in np.sort(f)))} Hz; refused above "
+                         f"{_MAX_ERROR:g}); {text}; an element that much stiffer or softer "
+                         f"than those it meets is in effect rigid or absent: a value a few "
+                         f"decades closer to the others can be computed")
     import warnings
     k = int(np.argmax(flat))
     values = _set_values(p, shape, k)

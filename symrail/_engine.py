@@ -583,8 +583,10 @@ def _ss_precision(shape, p, abcd, mck, rows):
         raise ValueError(f"{MODEL}: the state space cannot be computed in double precision "
                          f"for {_the_set(at, k)}: its response would be wrong by up to "
                          f"{float(flat[k]):.0e} of its largest value (estimated at f = "
-                         f"{[float(f'{x:.4g}') for x in f]} Hz; refused above {_MAX_ERROR:g}); "
-                         f"{text}")
+                         f"{', '.join(dict.fromkeys(f'{x:.4g}' for x in np.sort(f)))} Hz; refused above "
+                         f"{_MAX_ERROR:g}); {text}; an element that much stiffer or softer "
+                         f"than those it meets is in effect rigid or absent: a value a few "
+                         f"decades closer to the others can be computed")
     import warnings
     k = int(np.argmax(flat))
     values = _set_values(p, shape, k)
