@@ -5,7 +5,7 @@
 # model-sha256: badf1380da7a0a50a4cb1facd34304f5c31e7d71a132c98b12f14860e2f71faf
 # sources: ["secondary_suspension.py", "reference-vehicle.toml"]
 # sources-sha256: aca79501eb497e81bba329ad1d6e28d0a0a363e0c82ce10c8c453fb0d5c006a2
-# file-sha256: 31c8b3b66ed5b8b59e61da1c8fdc6118b935c5ce1cb811dd940c92c96054bb4a
+# file-sha256: 07923902011ff2dcc0dd5dc0e714e22b1033b8c06dbd72c6bd495af05fc1aec0
 # ---- body ----
 """secondary_suspension: 2 hydraulic damper(s) and 4 coil spring(s) between a blocked carbody and a driven bogie
 
@@ -1451,20 +1451,13 @@ def _frf(f, p, shape, method="auto", index=None, full=None):
             bad = ~(_residue_error(H, ref, probe) < 1e-10)
             if not np.any(bad):
                 return H, est
-            k = int(np.argmax(np.reshape(bad, -1)))
             if method == "condensed":
+                k = int(np.argmax(np.reshape(bad, -1)))
                 raise ValueError(f"{MODEL}: method='condensed' is not accurate for "
                                  f"{_the_set(at, k)} against the direct solve at f = "
                                  f"{[float(x) for x in f[probe]]} Hz (tolerance 1e-10); "
                                  f"method='auto' solves that set directly")
-            if not shape:
-                H = _direct(s, mats, Y, at)
-            else:                              # the sets that disagree, directly
-                idx = np.nonzero(bad)
-                flat_idx = np.ravel_multi_index(idx, shape)
-                H[idx] = _direct(s, [m[idx] for m in mats],
-                                 [y[idx] if y.ndim > 2 else y for y in Y],
-                                 lambda j: at(int(flat_idx[j])))
+            H = _direct_sets(H, bad, s, mats, Y, at)
             _require_finite_response(H, f, p, shape, at)
             return H, est
         elif method == "condensed":
@@ -1504,37 +1497,37 @@ def _frf(f, p, shape, method="auto", index=None, full=None):
                              f"(tolerance 1e-10; eigenvector condition {ck:.1e}, accepted up "
                              f"to {_COND_MAX:.0e}); method='auto' falls back to another "
                              f"solve there")
-        if not shape:
-            H = _resolve(s, local, mats, Y, at)
-        else:
-            idx = np.nonzero(bad)
-            flat_idx = np.ravel_multi_index(idx, shape)
-            H[idx] = _resolve(s, [h[idx] for h in local], [m[idx] for m in mats],
-                              [y[idx] if y.ndim > 2 else y for y in Y],
-                              lambda k: at(int(flat_idx[k])))
+        # the sets the residue sum cannot give: condensed where the model allows it and
+        # the probes accept it (much cheaper than the direct solve), else directly
+        st = _structure(local)
+        if isinstance(st, dict):
+            sub = np.nonzero(bad) if shape else ()
+            Hc = _condensed_checked(s, [h[sub] for h in local], [m[sub] for m in mats],
+                                    [y[sub] if y.ndim > 2 else y for y in Y], st,
+                                    _subset(at, bad))
+            H[sub] = Hc
+            bad = bad & ~(_residue_error(H, ref, probe) < 1e-10)
+        if np.any(bad):
+            H = _direct_sets(H, bad, s, mats, Y, at)
         _require_finite_response(H, f, p, shape, at)
         return H, est
 
 
-def _resolve(s, local, mats, Y, at):
-    """The sets the residue sum cannot give: by the condensed path where the model allows
-    it and its bound and the direct probes accept it (much cheaper), else by the direct
-    solve at every frequency."""
-    st = _structure(local)
-    if isinstance(st, dict):
-        H = _condensed_checked(s, local, mats, Y, st, at)
-        probe = _probe_index(s.imag)
-        ref = _direct(s[probe], mats, Y, at)
-        ok = _residue_error(H, ref, probe) < 1e-10
-        if np.all(ok):
-            return H
-        if ok.ndim:
-            idx = np.nonzero(~ok)
-            flat = np.flatnonzero(~ok)
-            H[idx] = _direct(s, [m_[idx] for m_ in mats], [y[idx] if y.ndim > 2 else y for y in Y],
-                             lambda k: at(int(flat[k])))
-            return H
-    return _direct(s, mats, Y, at)
+def _subset(at, mask):
+    """``at`` for the sets ``mask`` selects (their k-th is the batch's flat index ...)."""
+    flat = np.flatnonzero(mask)
+    return (lambda k: at(int(flat[k]))) if np.ndim(mask) else at
+
+
+def _direct_sets(H, bad, s, mats, Y, at):
+    """``H`` with the sets the batch mask ``bad`` flags solved directly at every frequency
+    (a single set: ``bad`` is a scalar)."""
+    if not np.ndim(bad):
+        return _direct(s, mats, Y, at)
+    idx = np.nonzero(bad)
+    H[idx] = _direct(s, [m[idx] for m in mats], [y[idx] if y.ndim > 2 else y for y in Y],
+                     _subset(at, bad))
+    return H
 
 
 def _residue_error(H, ref, probe):

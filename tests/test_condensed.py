@@ -195,6 +195,11 @@ def test_an_ill_conditioned_residue_sum_is_not_used(monkeypatch):
     assert peak_error(mod.frf(f, **HARD_SET), ref).max() < 1e-10       # auto: not residue
     with pytest.raises(ValueError, match="eigenvector condition"):
         mod.frf(f, method="residue", **HARD_SET)
+    # in a batch beside the defaults, only the hard set leaves the residue sum
+    batch = {k: np.array([v, mod.PARAMETERS[k]]) for k, v in HARD_SET.items()}
+    Hb = mod.frf(f, **batch)
+    assert peak_error(Hb, direct_frf(f, mod.mck(**batch), mod.output_maps(**batch))).max() < 1e-10
+    assert np.array_equal(Hb[1], mod.frf(f))
     monkeypatch.setattr(mod, "_COND_MAX", 1e9)        # the former acceptance: wrong here
     assert peak_error(mod.frf(f, **HARD_SET), ref).max() > 1e-9
 
